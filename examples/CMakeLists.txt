@@ -1,0 +1,2 @@
+add_executable(example_evaluate example_evaluate.cpp)
+target_link_libraries(example_evaluate PRIVATE uavrelay::uavrelay)

@@ -1,0 +1,68 @@
+// A plan: trajectory, bandwidth and power of every link in every slot (FORMATS.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "uavrelay/scenario.hpp"
+
+namespace uavrelay {
+
+enum class Duplex { FD, HD };
+enum class Objective { MaxServed, MaxThroughput };
+
+const char* to_string(Duplex duplex);        // "fd", "hd"
+const char* to_string(Objective objective);  // "max-served", "max-throughput"
+Duplex duplex_from_string(const std::string& text);        // throws InputError
+Objective objective_from_string(const std::string& text);  // throws InputError
+
+struct DevicePlan {
+  std::string id;
+  bool served = false;                    // the plan's claim; the evaluator decides
+  std::vector<double> uplink_bandwidth;   // a1[k][n], n = 0..N-1 (slot n+1)
+  std::vector<double> uplink_power_w;     // p1[k][n] (W)
+  std::vector<double> downlink_bandwidth; // a2[k][n]
+  std::vector<double> downlink_power_w;   // p2[k][n] (W)
+};
+
+// Informative only: an evaluator recomputes it and does not trust it.
+struct PlanSummary {
+  int served = 0;
+  double served_throughput_mbit = 0;
+  double total_throughput_mbit = 0;
+  double solve_s = 0;
+  int iterations = 0;
+};
+
+struct Plan {
+  std::string scenario;  // the scenario's name
+  Duplex duplex = Duplex::FD;
+  Objective objective = Objective::MaxServed;
+  std::string method = "sca";
+  std::vector<Vec2> trajectory_m;  // q[n], N points
+  std::vector<DevicePlan> devices; // in the scenario's order
+  PlanSummary summary;
+  // Free-form provenance written as the "provenance" object (settings, seed, status...),
+  // kept as JSON text.
+  std::string provenance_json;
+};
+
+// A plan of all zeros on the straight line q_I -> q_F (MODEL.md fixed-trajectory line).
+Plan empty_plan(const Scenario& scenario, Duplex duplex);
+// q[n] = q_I + (n-1)/(N-1) (q_F - q_I).
+std::vector<Vec2> straight_line(const Scenario& scenario);
+// The equal shares of MODEL.md on the straight line: inside its windows every device gets
+// a1 = a2 = 1/K, p1 = P_k, p2 = P_U/K; nothing outside them. All devices claimed unserved.
+Plan equal_share_plan(const Scenario& scenario, Duplex duplex);
+
+// Checks the plan's shape against the scenario (ids in order, arrays of length N, finite,
+// format tag) and throws InputError naming the field.
+void check_plan_shape(const Scenario& scenario, const Plan& plan);
+
+// JSON (FORMATS.md "uavrelay-plan/1"). The readers throw InputError naming the field.
+Plan plan_from_json_text(const std::string& text);
+Plan read_plan(const std::string& path);
+std::string plan_to_json_text(const Plan& plan);  // deterministic
+void write_plan(const Plan& plan, const std::string& path);
+
+}  // namespace uavrelay

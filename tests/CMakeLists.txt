@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/test_*.cpp is one GoogleTest program; its tests are registered one by one.
+file(GLOB UAVRELAY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${UAVRELAY_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE uavrelay GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    UAVRELAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}" UAVRELAY_CLI="$<TARGET_FILE:uavrelay_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Command-line tests: every tests/cli_*.cmake adds CTest cases that run build/uavrelay.
+set(UAVRELAY_CLI_EXE $<TARGET_FILE:uavrelay_cli>)
+set(UAVRELAY_SCENARIOS ${CMAKE_SOURCE_DIR}/scenarios)
+set(UAVRELAY_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+file(GLOB UAVRELAY_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.cmake)
+foreach(f ${UAVRELAY_CLI_TESTS})
+  include(${f})
+endforeach()
