@@ -1,9 +1,52 @@
-// TEMPORARY placeholder: replaced by the real `uavrelay evaluate` subcommand.
+// `uavrelay evaluate SCENARIO PLAN [--json]`: checks a plan against MODEL.md from the two files
+// alone and prints the report (or its JSON). Exit 0 valid, 1 invalid plan, 2 bad input.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
 #include "commands.hpp"
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/plan.hpp"
+#include "uavrelay/scenario.hpp"
 
 namespace uavrelay::cli {
-void register_evaluate(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("evaluate", "not yet implemented");
-  sub->callback([&exit_code] { exit_code = kExitSolverFailed; });
+
+namespace {
+
+struct EvaluateSettings {
+  std::string scenario_path;
+  std::string plan_path;
+  bool json = false;
+};
+
+// A missing or unreadable file is bad input (exit 2), named by its path.
+void require_readable(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw InputError({{path, "cannot open the file for reading"}});
 }
+
+int run_evaluate(const EvaluateSettings& settings) {
+  require_readable(settings.scenario_path);
+  require_readable(settings.plan_path);
+  const Scenario scenario = read_scenario(settings.scenario_path);
+  const Plan plan = read_plan(settings.plan_path);
+  check_plan_shape(scenario, plan);
+  const Evaluation evaluation = evaluate(scenario, plan);
+  std::cout << (settings.json ? evaluation_to_json_text(evaluation) : evaluation_report(scenario, evaluation));
+  return evaluation.valid ? kExitOk : kExitInvalidPlan;
+}
+
+}  // namespace
+
+void register_evaluate(CLI::App& app, int& exit_code) {
+  auto settings = std::make_shared<EvaluateSettings>();
+  auto* sub = app.add_subcommand(
+      "evaluate", "check a plan against MODEL.md: served devices, bits, cache, every violation");
+  sub->add_option("scenario", settings->scenario_path, "Scenario file (uavrelay-scenario/1)")->required();
+  sub->add_option("plan", settings->plan_path, "Plan file (uavrelay-plan/1)")->required();
+  sub->add_flag("--json", settings->json, "Print the evaluation as one JSON object instead of the text report");
+  sub->footer("Exit status: 0 valid plan, 1 invalid plan (a violation or a false claim), 2 unreadable or invalid input.");
+  sub->callback([settings, &exit_code] { exit_code = run_guarded([settings] { return run_evaluate(*settings); }); });
+}
+
 }  // namespace uavrelay::cli

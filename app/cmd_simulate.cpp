@@ -1,9 +1,119 @@
-// TEMPORARY placeholder: replaced by the real `uavrelay simulate` subcommand.
+// `uavrelay simulate SCENARIO PLAN [--trials T] [--seed S] [--rician-k-db G | --rician-k G]
+//  [--loop-fading none|rayleigh] [--threads N] [--json]`: Monte Carlo fading simulation of a
+// plan (docs/SIMULATE.md). Exit 0 done, 2 bad input.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
 #include "commands.hpp"
+#include "uavrelay/plan.hpp"
+#include "uavrelay/scenario.hpp"
+#include "uavrelay/simulate.hpp"
 
 namespace uavrelay::cli {
-void register_simulate(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("simulate", "not yet implemented");
-  sub->callback([&exit_code] { exit_code = kExitSolverFailed; });
+
+namespace {
+
+struct SimulateSettings {
+  std::string scenario_path;
+  std::string plan_path;
+  int trials = 10000;
+  std::uint64_t seed = 1;
+  std::string rician_k_db_text;  // empty = not given
+  double rician_k_linear = -1;   // < 0 = not given
+  bool rician_k_linear_given = false;
+  std::string loop_fading = "none";
+  int threads = 0;
+  bool json = false;
+};
+
+std::string number_text(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
 }
+
+void require_readable(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw InputError({{path, "cannot open the file for reading"}});
+}
+
+// "--rician-k-db": a finite number in dB, or "-inf" / "rayleigh" for G = 0 (linear).
+double rician_k_from_db_text(const std::string& text) {
+  if (text == "rayleigh" || text == "-inf") return 0.0;
+  errno = 0;
+  char* end = nullptr;
+  const double db = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(db))
+    throw InputError({{"--rician-k-db",
+                       "must be a finite number in dB, or \"-inf\" / \"rayleigh\" for G = 0, got \"" + text + "\""}});
+  return db_to_linear(db);
+}
+
+SimulationOptions options_from(const SimulateSettings& settings) {
+  SimulationOptions options;
+  std::vector<InputProblem> problems;
+  if (settings.trials < 1)
+    problems.push_back({"--trials", "must be at least 1, got " + std::to_string(settings.trials)});
+  if (settings.threads < 0)
+    problems.push_back({"--threads", "must be >= 0 (0 = all hardware threads), got " + std::to_string(settings.threads)});
+  if (settings.rician_k_linear_given && !(std::isfinite(settings.rician_k_linear) && settings.rician_k_linear >= 0))
+    problems.push_back({"--rician-k", "must be a finite number >= 0 (linear), got " + number_text(settings.rician_k_linear)});
+  if (!problems.empty()) throw InputError(std::move(problems));
+  options.trials = settings.trials;
+  options.seed = settings.seed;
+  options.threads = settings.threads;
+  options.loop_fading = loop_fading_from_string(settings.loop_fading);
+  if (!settings.rician_k_db_text.empty()) options.rician_k = rician_k_from_db_text(settings.rician_k_db_text);
+  if (settings.rician_k_linear_given) options.rician_k = settings.rician_k_linear;
+  return options;
+}
+
+int run_simulate(const SimulateSettings& settings) {
+  const SimulationOptions options = options_from(settings);
+  require_readable(settings.scenario_path);
+  require_readable(settings.plan_path);
+  const Scenario scenario = read_scenario(settings.scenario_path);
+  const Plan plan = read_plan(settings.plan_path);
+  const SimulationResult result = simulate(scenario, plan, options);
+  std::cout << (settings.json ? simulation_to_json_text(result) : simulation_report(result));
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app, int& exit_code) {
+  auto settings = std::make_shared<SimulateSettings>();
+  auto* sub = app.add_subcommand(
+      "simulate", "Monte Carlo fading simulation of a plan: per-device bits and delivery probability under Rician fading");
+  sub->add_option("scenario", settings->scenario_path, "Scenario file (uavrelay-scenario/1)")->required();
+  sub->add_option("plan", settings->plan_path, "Plan file (uavrelay-plan/1)")->required();
+  sub->add_option("--trials", settings->trials, "Number of fading trials (>= 1)")->capture_default_str();
+  sub->add_option("--seed", settings->seed, "Seed (0 .. 2^64-1); trial t draws from a stream derived from (seed, t)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  auto* k_db = sub->add_option("--rician-k-db", settings->rician_k_db_text,
+                               "Rician factor G in dB (default: the scenario's rician_k_db); "
+                               "\"rayleigh\" or --rician-k-db=-inf for G = 0");
+  auto* k_linear = sub->add_option("--rician-k", settings->rician_k_linear,
+                                   "Rician factor G, linear (>= 0; 0 = Rayleigh), instead of --rician-k-db");
+  k_db->excludes(k_linear);
+  sub->add_option("--loop-fading", settings->loop_fading,
+                  "FD loop gain |g_U|^2: none (deterministic 1, MODEL.md) or rayleigh (Exp(1) per slot)")
+      ->check(CLI::IsMember({"none", "rayleigh"}))
+      ->capture_default_str();
+  sub->add_option("--threads", settings->threads, "Worker threads (0 = all hardware threads); never changes a number")
+      ->capture_default_str();
+  sub->add_flag("--json", settings->json, "Print the result as one JSON object instead of the table");
+  sub->footer("Exit status: 0 done, 2 unreadable or invalid input. See docs/SIMULATE.md.");
+  sub->callback([settings, k_linear, &exit_code] {
+    settings->rician_k_linear_given = k_linear->count() > 0;
+    exit_code = run_guarded([settings] { return run_simulate(*settings); });
+  });
+}
+
 }  // namespace uavrelay::cli

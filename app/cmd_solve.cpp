@@ -1,9 +1,152 @@
-// TEMPORARY placeholder: replaced by the real `uavrelay solve` subcommand.
+// `uavrelay solve`: plan a mission (max-served or max-throughput, FD or HD, any method).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "uavrelay/solve.hpp"
 
 namespace uavrelay::cli {
-void register_solve(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("solve", "not yet implemented");
-  sub->callback([&exit_code] { exit_code = kExitSolverFailed; });
+
+namespace {
+
+struct SolveOptions {
+  std::string scenario_path;
+  std::string duplex = "fd";
+  std::string objective = "max-served";
+  std::string method = "sca";
+  int min_served = -1;
+  bool allow_fewer = false;
+  std::string start_path;
+  std::string output_path;
+  std::string log_path;
+  double time_limit_s = 0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+std::string provenance(const Settings& settings, const SolveResult& result) {
+  nlohmann::ordered_json p;
+  p["tool"] = "uavrelay solve";
+  p["status"] = to_string(result.status);
+  p["message"] = result.message;
+  p["sca_iterations"] = result.sca_iterations;
+  p["ipopt_iterations"] = result.ipopt_iterations;
+  p["min_served"] = result.min_served;
+  nlohmann::ordered_json s;
+  s["duplex"] = to_string(settings.duplex);
+  s["objective"] = to_string(settings.objective);
+  s["method"] = to_string(settings.method);
+  s["max_iterations"] = settings.max_iterations;
+  s["relaxation_iterations"] = settings.relaxation_iterations;
+  s["penalty_initial"] = settings.penalty_initial;
+  s["penalty_growth"] = settings.penalty_growth;
+  s["penalty_max"] = settings.penalty_max;
+  s["served_margin"] = settings.served_margin;
+  s["balanced_product_split"] = settings.balanced_product_split;
+  s["running_sum_cache"] = settings.running_sum_cache;
+  s["warm_start"] = settings.warm_start;
+  s["time_limit_s"] = settings.time_limit_s;
+  p["settings"] = s;
+  return p.dump();
 }
+
+void print_summary(const Scenario& scenario, const Settings& settings, const SolveResult& r) {
+  std::printf("%-22s %s\n", "scenario", scenario.name.c_str());
+  std::printf("%-22s %s / %s / %s\n", "problem", to_string(settings.objective), to_string(settings.duplex),
+              to_string(settings.method));
+  std::printf("%-22s %s\n", "status", to_string(r.status));
+  std::printf("%-22s %d / %d\n", "served", r.evaluation.served, scenario.num_devices());
+  std::printf("%-22s %.3f Mbit\n", "served throughput", r.evaluation.served_throughput_bits / 1e6);
+  std::printf("%-22s %.3f Mbit\n", "total throughput", r.evaluation.total_throughput_bits / 1e6);
+  if (settings.objective == Objective::MaxThroughput) {
+    std::printf("%-22s %d\n", "min served", r.min_served);
+    std::printf("%-22s %.3f Mbit (max-served start)\n", "start throughput", r.start_total_throughput_mbit);
+  }
+  std::printf("%-22s %.1f / %.1f Mbit\n", "max cache", r.evaluation.max_cache_bits / 1e6, scenario.cache_bits / 1e6);
+  std::printf("%-22s %d SCA, %d Ipopt\n", "iterations", r.sca_iterations, r.ipopt_iterations);
+  std::printf("%-22s %.2f s\n", "time", r.solve_s);
+  std::printf("%-22s %s\n", "message", r.message.c_str());
+}
+
+int run_solve(const SolveOptions& o) {
+  const Scenario scenario = read_scenario(o.scenario_path);
+  Settings settings;
+  settings.duplex = duplex_from_string(o.duplex);
+  settings.objective = objective_from_string(o.objective);
+  settings.method = method_from_string(o.method);
+  settings.min_served = o.min_served;
+  settings.allow_fewer = o.allow_fewer;
+  settings.time_limit_s = o.time_limit_s;
+  for (const std::string& kv : o.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
+    apply_setting(settings, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  const auto bad = settings.validate();
+  if (!bad.empty()) {
+    std::vector<InputProblem> problems;
+    for (const auto& b : bad) problems.push_back({"settings", b});
+    throw InputError(problems);
+  }
+  Plan start;
+  const bool has_start = !o.start_path.empty();
+  if (has_start) start = read_plan(o.start_path);
+
+  ProgressCallback progress;
+  if (!o.quiet) {
+    progress = [](const IterationRecord& r) {
+      std::fprintf(stderr, "[%3d] %-10s objective %12.5f  served %3d  mu %6.3g  viol %8.1e  %-28s ipopt %4d  %7.2f s\n",
+                   r.iteration, r.phase.c_str(), r.objective, r.served_rounded, r.mu, r.max_violation,
+                   r.subproblem_status.c_str(), r.ipopt_iterations, r.elapsed_s);
+    };
+  }
+  SolveResult result = solve(scenario, settings, progress, has_start ? &start : nullptr);
+  if (!o.log_path.empty()) {
+    std::ofstream log(o.log_path);
+    if (!log) throw InputError({{"--log", "cannot write " + o.log_path}});
+    log << history_to_csv(result.history);
+  }
+  print_summary(scenario, settings, result);
+  if (!has_certified_plan(result.status)) {
+    std::fprintf(stderr, "error: solver failed (%s): %s\n", to_string(result.status), result.message.c_str());
+    return kExitSolverFailed;
+  }
+  if (!result.evaluation.valid) {  // the library certifies; this is the last line of defence
+    std::fprintf(stderr, "error: the plan did not pass the evaluator; not written\n");
+    return kExitSolverFailed;
+  }
+  result.plan.scenario = scenario.name;
+  result.plan.provenance_json = provenance(settings, result);
+  std::string out = o.output_path;
+  if (out.empty()) out = std::filesystem::path(o.scenario_path).stem().string() + ".plan.json";
+  write_plan(result.plan, out);
+  std::printf("%-22s %s\n", "plan", out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_solve(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<SolveOptions>();
+  auto* sub = app.add_subcommand("solve", "plan a mission: trajectory, bandwidth and power of every link");
+  sub->add_option("scenario", opts->scenario_path, "scenario JSON file")->required();
+  sub->add_option("--duplex", opts->duplex, "fd or hd (default fd)");
+  sub->add_option("--objective", opts->objective, "max-served (default) or max-throughput");
+  sub->add_option("--method", opts->method, "sca (default), fixed-trajectory (BFD1/BHD1), fixed-resources (BFD2/BHD2)");
+  sub->add_option("--min-served", opts->min_served, "max-throughput: serve at least this many (default: the max-served count)");
+  sub->add_flag("--allow-fewer", opts->allow_fewer, "max-throughput: plan for the best count found when --min-served cannot be met");
+  sub->add_option("--start", opts->start_path, "max-throughput: start from this certified plan instead of solving max-served");
+  sub->add_option("-o,--output", opts->output_path, "plan file (default <scenario stem>.plan.json)");
+  sub->add_option("--log", opts->log_path, "write the per-iteration history as CSV");
+  sub->add_option("--time-limit", opts->time_limit_s, "wall-clock limit in seconds (0 = none)");
+  sub->add_option("--set", opts->sets, "setting=value (see docs/ALGORITHM.md for every setting)");
+  sub->add_flag("-q,--quiet", opts->quiet, "no progress lines");
+  sub->callback([opts, &exit_code] { exit_code = run_guarded([&] { return run_solve(*opts); }); });
+}
+
 }  // namespace uavrelay::cli

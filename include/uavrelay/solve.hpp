@@ -1,0 +1,145 @@
+// Planning: the paper's Algorithms 1-4 by successive convex approximation (inner
+// approximation), each convex subproblem solved by Ipopt, and the benchmark schemes of
+// paper Section V by the same engine with some variables fixed.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/plan.hpp"
+#include "uavrelay/scenario.hpp"
+
+namespace uavrelay {
+
+enum class Method {
+  SCA,              // trajectory, bandwidth and power all optimized (paper Algorithms 1-4)
+  FixedTrajectory,  // BFD1 / BHD1: the straight line q_I -> q_F, resources optimized
+  FixedResources,   // BFD2 / BHD2: equal shares inside the windows, trajectory optimized
+};
+const char* to_string(Method method);             // "sca", "fixed-trajectory", "fixed-resources"
+Method method_from_string(const std::string& text);  // throws InputError
+
+// Every knob of the solver, with its default. Settings::validate() names a bad field.
+struct Settings {
+  // ---- The problem ----
+  Duplex duplex = Duplex::FD;
+  Objective objective = Objective::MaxServed;
+  Method method = Method::SCA;
+  // max-throughput only: at least this many devices served; -1 = the count max-served finds.
+  int min_served = -1;
+  // max-throughput only: when min_served cannot be met, still return the best plan found.
+  bool allow_fewer = false;
+
+  // ---- The SCA outer loop (Algorithm 1) ----
+  // SCA iterations of the main phase (relaxation + penalty), at most.
+  int max_iterations = 80;
+  // Converged when the penalty schedule is finished, every lambda is binary within
+  // binary_tolerance, and the objective changed by less than this (relative) in one iteration.
+  double objective_tolerance = 1e-4;
+  // Wall-clock limit for the whole solve (s); 0 = none.
+  double time_limit_s = 0;
+
+  // ---- The penalty of (P11): mu * sum lambda (lambda - 1) ----
+  // Iterations with mu = 0 first (the plain relaxation of (P11)); the paper leaves the
+  // schedule open.
+  int relaxation_iterations = 6;
+  // mu after the relaxation phase, its growth factor per iteration, and its cap.
+  double penalty_initial = 1.0;
+  double penalty_growth = 1.3;
+  double penalty_max = 10.0;
+  // lambda_k counts as binary when min(lambda_k, 1 - lambda_k) is below this.
+  double binary_tolerance = 1e-3;
+
+  // ---- Certification (round, fix the served set, re-solve, drop the weakest) ----
+  // A served device must get S_k * (1 + served_margin) bits up and down, so that the
+  // evaluator's 1e-6 relative tolerance is never what decides.
+  double served_margin = 1e-5;
+  // SCA iterations of the max-min subproblem that certifies one candidate set, at most.
+  int certify_iterations = 25;
+
+  // ---- Formulation variants (each measured against the reference) ----
+  // Scale the difference-of-convex split of a * Phi in (36) so that both factors weigh the
+  // same at the expansion point: a*Phi = ((b a + Phi/b)^2 - (b a - Phi/b)^2)/4 with
+  // b^2 = Phi0/a0. false = the paper's (36) as written (b = 1, rates in Mbit/s).
+  bool balanced_product_split = true;
+  // The cache bound (P13:g), safe form of MODEL.md, via running-sum variables (one sparse
+  // equality per slot) instead of one dense inequality per slot. Same feasible set.
+  bool running_sum_cache = true;
+  // Start each Ipopt solve from the previous subproblem's primal-dual solution.
+  bool warm_start = false;
+
+  // ---- Ipopt (each convex subproblem) ----
+  double ipopt_tolerance = 1e-7;
+  int ipopt_max_iterations = 3000;
+  int ipopt_print_level = 0;
+  // Ipopt's barrier update: "monotone" (Fiacco-McCormick) or "adaptive".
+  std::string ipopt_mu_strategy = "monotone";
+
+  // Every problem found, as "field: message" (empty = valid).
+  std::vector<std::string> validate() const;
+};
+
+// Sets one field by name from text, as `--set name=value` does; throws InputError naming the
+// key on an unknown key or a bad value.
+void apply_setting(Settings& settings, const std::string& key, const std::string& value);
+// Every key apply_setting accepts.
+std::vector<std::string> setting_keys();
+
+enum class SolveStatus {
+  Converged,           // the outer loop met its convergence test; the plan is certified
+  IterationLimit,      // max_iterations reached; the certified plan of the last point
+  TimeLimit,           // time_limit_s reached; the certified plan of the best point so far
+  SubproblemFailed,    // Ipopt failed on a subproblem; the certified plan of the last good point
+  NoFeasibleStart,     // no start point could be built (e.g. no device can ever be served)
+  TooFewServed,        // max-throughput: fewer than min_served devices could be served
+  InvalidSettings,     // Settings::validate() failed
+  CertificationFailed, // no plan passed the evaluator (a bug: please report)
+};
+const char* to_string(SolveStatus status);
+// True when the result carries a certified plan that can be written.
+bool has_certified_plan(SolveStatus status);
+
+// One SCA iteration (one convex subproblem), as Ceres' IterationSummary.
+struct IterationRecord {
+  int iteration = 0;          // 1-based, over all phases
+  std::string phase;          // "relax", "penalty", "certify", "throughput"
+  double objective = 0;       // true (not approximated) objective of the phase at the new point
+  double lambda_sum = 0;      // sum of lambda_k
+  double penalty = 0;         // P(lambda) = sum lambda (lambda - 1) (<= 0)
+  double mu = 0;              // penalty parameter used
+  int served_rounded = 0;     // devices with lambda >= 0.5
+  double max_violation = 0;   // worst constraint violation of the subproblem's solution
+  std::string subproblem_status;  // Ipopt's return status
+  int ipopt_iterations = 0;
+  double approximate_s = 0, solve_s = 0, evaluate_s = 0;  // time of each phase of the iteration
+  double elapsed_s = 0;       // since the solve began
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::NoFeasibleStart;
+  std::string message;
+  Plan plan;                  // certified: the evaluator passed it (when has_certified_plan)
+  Evaluation evaluation;      // the evaluator's verdict on `plan`
+  std::vector<IterationRecord> history;
+  int sca_iterations = 0;
+  int ipopt_iterations = 0;
+  double solve_s = 0;
+  // max-throughput: the served count required, and the max-served start it began from.
+  int min_served = 0;
+  double start_total_throughput_mbit = 0;
+};
+
+using ProgressCallback = std::function<void(const IterationRecord&)>;
+
+// Plans a mission. `start` (optional) is a plan to start max-throughput from instead of
+// solving max-served first.
+SolveResult solve(const Scenario& scenario, const Settings& settings,
+                  const ProgressCallback& progress = {}, const Plan* start = nullptr);
+
+// The history as CSV (one row per iteration, with a header).
+std::string history_to_csv(const std::vector<IterationRecord>& history);
+
+}  // namespace uavrelay

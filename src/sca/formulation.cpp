@@ -1,0 +1,576 @@
+// The convex subproblem (P13) / (P21) and its derivatives. See formulation.hpp for units.
+#include "sca/formulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace uavrelay::sca {
+
+namespace {
+
+constexpr double kInf = 2e19;          // Ipopt's "no bound" (nlp_upper_bound_inf is 1e19)
+// Expansion points keep p~0 >= this: at p~0 = 0 the bound (Xi_4 + Xi_5 - Xi_6) is flat zero
+// and the link could never come back.
+constexpr double kExpansionPowerFloor = 1e-8;
+constexpr double kLn2 = 0.69314718055993530942;
+
+double squared(double v) { return v * v; }
+
+// 1 + |q~ - w~|^2 = d^2 / H^2.
+double distance_term(Vec2 q, Vec2 w) { return 1.0 + squared(q.x - w.x) + squared(q.y - w.y); }
+
+// b of the balanced split a*Phi = ((b a + Phi/b)^2 - (b a - Phi/b)^2) / 4, clamped so that a
+// point with a0 -> 0 or Phi0 -> 0 still gives a well-scaled bound.
+double product_split_scale(bool balanced, double a0, double phi0) {
+  if (!balanced) return 1.0;
+  const double b = std::sqrt(std::max(phi0, 1e-3) / std::max(a0, 1e-4));
+  return std::clamp(b, 1e-2, 1e3);
+}
+
+}  // namespace
+
+ScaledProblem make_scaled_problem(const Scenario& s, Duplex duplex) {
+  ScaledProblem p;
+  p.num_devices = s.num_devices();
+  p.num_slots = s.slots;
+  p.duplex = duplex;
+  p.altitude_m = s.altitude_m;
+  p.pathloss_exponent = s.pathloss_exponent;
+  p.bandwidth_mhz = s.bandwidth_hz / 1e6;
+  p.slot_s = s.slot_s;
+  p.cache_mbit = s.cache_bits / 1e6;
+  const double h = s.altitude_m;
+  p.max_step = s.max_speed_mps * s.slot_s / h;
+  p.start = {s.start_m.x / h, s.start_m.y / h};
+  p.end = {s.end_m.x / h, s.end_m.y / h};
+  p.gateway = {s.gateway_m.x / h, s.gateway_m.y / h};
+  const double planning_gain = std::exp(-kEulerGamma) * s.ref_gain;
+  const double h_alpha_noise = std::pow(h, s.pathloss_exponent) * s.noise_w;
+  for (int k = 0; k < p.num_devices; ++k) {
+    const Device& d = s.devices[k];
+    p.devices.push_back({d.position_m.x / h, d.position_m.y / h});
+    p.data_mbit.push_back(d.data_bits / 1e6);
+    p.uplink_snr_gain.push_back(planning_gain * d.power_w / h_alpha_noise);
+    p.windows.push_back(device_windows(s, k, duplex));
+  }
+  p.downlink_snr_gain = planning_gain * s.uav_power_w / h_alpha_noise;
+  p.interference_gain = duplex == Duplex::FD ? s.rsi * s.uav_power_w / s.noise_w : 0.0;
+  return p;
+}
+
+LinkState link_state(const ScaledProblem& p, const Iterate& x) {
+  const int K = p.num_devices, N = p.num_slots;
+  const double half_alpha = p.pathloss_exponent / 2.0;
+  LinkState st;
+  st.zeta_uplink.assign(K, std::vector<double>(N, 0.0));
+  st.phi_uplink.assign(K, std::vector<double>(N, 0.0));
+  st.phi_downlink.assign(K, std::vector<double>(N, 0.0));
+  st.zeta_downlink.assign(N, 0.0);
+  st.tau.assign(N, 1.0);
+  for (int n = 0; n < N; ++n) {
+    st.zeta_downlink[n] = std::pow(distance_term(x.q[n], p.gateway), half_alpha);
+    double downlink_power = 0;
+    for (int k = 0; k < K; ++k) downlink_power += x.p2[k][n];
+    st.tau[n] = 1.0 + p.interference_gain * downlink_power;  // (P12:d), tight
+  }
+  for (int k = 0; k < K; ++k) {
+    for (int n = 0; n < N; ++n) {
+      if (p.in_uplink(k, n)) {
+        // In its uplink window device k sends no downlink, so sum_{j != k} p2 = sum_j p2.
+        const double zeta = std::pow(distance_term(x.q[n], p.devices[k]), half_alpha);
+        st.zeta_uplink[k][n] = zeta;
+        st.phi_uplink[k][n] = p.bandwidth_mhz * std::log2(1.0 + p.uplink_snr_gain[k] / (zeta * st.tau[n]));
+      }
+      if (p.in_downlink(k, n)) {
+        st.phi_downlink[k][n] =
+            p.bandwidth_mhz * std::log2(1.0 + p.downlink_snr_gain * x.p2[k][n] / st.zeta_downlink[n]);
+      }
+    }
+  }
+  return st;
+}
+
+int ConvexSubproblem::add_variable(double lower, double upper, double start) {
+  x_lower_.push_back(lower);
+  x_upper_.push_back(upper);
+  start_.push_back(std::clamp(start, lower, upper));
+  return num_variables_++;
+}
+
+ConvexSubproblem::ConvexSubproblem(const ScaledProblem& problem, const SubproblemSpec& spec,
+                                   const Iterate& point)
+    : problem_(problem), spec_(spec) {
+  build_layout(point);
+  build_objective();
+  struct CountRows : Sink {
+    int rows = 0;
+    void row_bounds(int row, double, double, const char*) override { rows = std::max(rows, row + 1); }
+  } counter;
+  traverse(start_.data(), counter);
+  num_constraints_ = counter.rows;
+}
+
+void ConvexSubproblem::build_layout(const Iterate& point) {
+  const ScaledProblem& p = problem_;
+  const int K = p.num_devices, N = p.num_slots;
+  const LinkState st = link_state(p, point);
+  lambda0_ = point.lambda;
+
+  // Trajectory: endpoints (P1:j) fixed; the whole line fixed for BFD1/BHD1.
+  q_x_.assign(N, -1);
+  q_y_.assign(N, -1);
+  for (int n = 0; n < N; ++n) {
+    Vec2 q = point.q[n];
+    if (n == 0) q = p.start;
+    if (n == N - 1) q = p.end;
+    const bool fixed = spec_.trajectory_fixed || n == 0 || n == N - 1;
+    q_x_[n] = add_variable(fixed ? q.x : -kInf, fixed ? q.x : kInf, q.x);
+    q_y_[n] = add_variable(fixed ? q.y : -kInf, fixed ? q.y : kInf, q.y);
+  }
+
+  std::vector<bool> any_uplink(N, false), any_downlink(N, false);
+  for (int k = 0; k < K; ++k) {
+    if (!spec_.active[k]) continue;
+    for (int n = 0; n < N; ++n) {
+      if (p.in_uplink(k, n)) any_uplink[n] = true;
+      if (p.in_downlink(k, n)) any_downlink[n] = true;
+    }
+  }
+  zeta_downlink_.assign(N, -1);
+  tau_.assign(N, -1);
+  for (int n = 0; n < N; ++n) {
+    if (any_downlink[n]) zeta_downlink_[n] = add_variable(1.0, kInf, st.zeta_downlink[n]);
+    if (p.duplex == Duplex::FD && any_uplink[n] && any_downlink[n] && p.interference_gain > 0)
+      tau_[n] = add_variable(1.0, kInf, st.tau[n]);
+  }
+
+  uplink_.assign(K, std::vector<UplinkVars>(N));
+  downlink_.assign(K, std::vector<DownlinkVars>(N));
+  uplink_expansion_.assign(K, std::vector<UplinkExpansion>(N));
+  downlink_expansion_.assign(K, std::vector<DownlinkExpansion>(N));
+  for (int k = 0; k < K; ++k) {
+    if (!spec_.active[k]) continue;
+    for (int n = 0; n < N; ++n) {
+      if (p.in_uplink(k, n)) {
+        UplinkVars& v = uplink_[k][n];
+        const double a0 = point.a1[k][n];
+        v.a = spec_.resources_fixed ? add_variable(a0, a0, a0) : add_variable(0.0, 1.0, a0);
+        v.zeta = add_variable(1.0, kInf, st.zeta_uplink[k][n]);
+        v.phi = add_variable(-kInf, kInf, st.phi_uplink[k][n]);
+        v.r = add_variable(0.0, kInf, point.r1[k][n]);
+        const double phi0 = st.phi_uplink[k][n];
+        uplink_expansion_[k][n] = {st.zeta_uplink[k][n], st.tau[n], phi0, a0,
+                                   product_split_scale(spec_.balanced_product_split, a0, phi0)};
+      }
+      if (p.in_downlink(k, n)) {
+        DownlinkVars& v = downlink_[k][n];
+        const double a0 = point.a2[k][n];
+        // The variable is the amplitude s = sqrt(p~): sqrt(p) of (Xi_5) becomes linear and the
+        // curvature p^(-3/2) near p = 0 (which stalls Ipopt) disappears; p~ = s^2.
+        const double p0 = std::max(point.p2[k][n], kExpansionPowerFloor);
+        const double s0 = std::sqrt(point.p2[k][n]);
+        v.a = spec_.resources_fixed ? add_variable(a0, a0, a0) : add_variable(0.0, 1.0, a0);
+        v.p = spec_.resources_fixed ? add_variable(s0, s0, s0) : add_variable(0.0, 1.0, s0);
+        v.phi = add_variable(-kInf, kInf, st.phi_downlink[k][n]);
+        v.r = add_variable(0.0, kInf, point.r2[k][n]);
+        const double phi0 = st.phi_downlink[k][n];
+        downlink_expansion_[k][n] = {p0, st.zeta_downlink[n], phi0, a0,
+                                     product_split_scale(spec_.balanced_product_split, a0, phi0)};
+      }
+    }
+  }
+
+  lambda_.assign(K, -1);
+  if (spec_.goal == Goal::MinRatio) {
+    ratio_ = add_variable(0.0, 1.0, point.ratio);
+  } else {
+    for (int k = 0; k < K; ++k)
+      if (spec_.active[k]) lambda_[k] = add_variable(0.0, 1.0, point.lambda[k]);
+  }
+
+  hold_.assign(N, -1);
+  if (spec_.running_sum_cache) {
+    // Start value: the modeled cache held at the point (its own running sum).
+    double held = 0;
+    for (int n = 0; n < N; ++n) {
+      for (int k = 0; k < K; ++k) {
+        if (!spec_.active[k]) continue;
+        if (spec_.conservative_cache) {
+          if (n + 1 == p.windows[k].uplink_first)
+            held += p.data_mbit[k] * (spec_.goal == Goal::ServedPenalized ? point.lambda[k] : 1.0);
+        } else if (p.in_uplink(k, n)) {
+          held += p.slot_s * point.r1[k][n];
+        }
+        if (n > 0 && p.in_downlink(k, n - 1)) held -= p.slot_s * point.r2[k][n - 1];
+      }
+      hold_[n] = add_variable(-kInf, p.cache_mbit, held);
+    }
+  }
+}
+
+void ConvexSubproblem::build_objective() {
+  const ScaledProblem& p = problem_;
+  objective_gradient_.assign(num_variables_, 0.0);
+  objective_constant_ = 0;
+  // Linearized penalty (46): P^(j)(lambda) = sum lambda (2 lambda0 - 1) - lambda0^2.
+  auto add_penalty = [&](int k, double weight) {
+    const double l0 = lambda0_[k];
+    objective_gradient_[lambda_[k]] -= weight * spec_.mu * (2.0 * l0 - 1.0);
+    objective_constant_ += weight * spec_.mu * l0 * l0;
+  };
+  for (int k = 0; k < p.num_devices; ++k) {
+    if (!spec_.active[k]) continue;
+    switch (spec_.goal) {
+      case Goal::ServedPenalized:  // (P13:a)
+        objective_gradient_[lambda_[k]] -= 1.0;
+        add_penalty(k, 1.0);
+        break;
+      case Goal::ThroughputPenalized:  // (P2a:a): delivered bits, Y_k <= X_k <= S_k (1+cap)
+        for (int n = 0; n < p.num_slots; ++n)
+          if (downlink_[k][n].r >= 0)
+            objective_gradient_[downlink_[k][n].r] -= p.slot_s / spec_.throughput_scale;
+        add_penalty(k, 1.0);
+        break;
+      case Goal::MinRatio:
+        if (spec_.throughput_weight > 0)
+          for (int n = 0; n < p.num_slots; ++n)
+            if (downlink_[k][n].r >= 0)
+              objective_gradient_[downlink_[k][n].r] -= spec_.throughput_weight * p.slot_s / spec_.throughput_scale;
+        break;
+    }
+  }
+  if (spec_.goal == Goal::MinRatio) objective_gradient_[ratio_] = -spec_.ratio_weight;
+}
+
+double ConvexSubproblem::objective(const double* x) const {
+  double f = objective_constant_;
+  for (int i = 0; i < num_variables_; ++i) f += objective_gradient_[i] * x[i];
+  return f;
+}
+
+void ConvexSubproblem::bounds(std::vector<double>& xl, std::vector<double>& xu, std::vector<double>& gl,
+                              std::vector<double>& gu) const {
+  xl = x_lower_;
+  xu = x_upper_;
+  struct BoundSink : Sink {
+    std::vector<double>& lower;
+    std::vector<double>& upper;
+    BoundSink(std::vector<double>& l, std::vector<double>& u) : lower(l), upper(u) {}
+    void row_bounds(int row, double l, double u, const char*) override {
+      lower[row] = l;
+      upper[row] = u;
+    }
+  } sink(gl, gu);
+  gl.assign(num_constraints_, -kInf);
+  gu.assign(num_constraints_, 0.0);
+  traverse(start_.data(), sink);
+}
+
+void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
+  const ScaledProblem& p = problem_;
+  const int K = p.num_devices, N = p.num_slots;
+  const double e = 2.0 / p.pathloss_exponent;  // zeta^(2/alpha) in (P12:c)
+  const double b_ln = p.bandwidth_mhz / kLn2;  // Phi = (B / ln 2) ln(1 + snr)
+  int row = 0;
+  auto end_row = [&](double upper, const char* family, double lower = -kInf) {
+    sink.row_bounds(row, lower, upper, family);
+    ++row;
+  };
+
+  // (P12:c): 1 + |q~ - w~|^2 - zeta^(2/alpha) <= 0, convex because 2/alpha <= 1.
+  auto distance_row = [&](int qx, int qy, int zeta, Vec2 w) {
+    const double dx = x[qx] - w.x, dy = x[qy] - w.y, z = x[zeta];
+    sink.value(row, 1.0 + dx * dx + dy * dy - std::pow(z, e));
+    sink.jacobian(row, qx, 2.0 * dx);
+    sink.jacobian(row, qy, 2.0 * dy);
+    sink.jacobian(row, zeta, -e * std::pow(z, e - 1.0));
+    sink.hessian(row, qx, qx, 2.0);
+    sink.hessian(row, qy, qy, 2.0);
+    sink.hessian(row, zeta, zeta, -e * (e - 1.0) * std::pow(z, e - 2.0));
+    end_row(0, "distance");
+  };
+  // (36)/(44): r <= a*Phi inner bound; with a fixed, a*Phi is linear and exact.
+  auto product_row = [&](int r, int a, int phi, double a0, double phi0, double beta) {
+    if (spec_.resources_fixed) {
+      sink.value(row, x[r] - a0 * x[phi]);
+      sink.jacobian(row, r, 1.0);
+      sink.jacobian(row, phi, -a0);
+      end_row(0, "rate-product");
+      return;
+    }
+    const double u0 = beta * a0, v0 = phi0 / beta;
+    const double diff = beta * x[a] - x[phi] / beta;
+    const double bound = 0.25 * (u0 + v0) * (u0 + v0) +
+                         0.5 * (u0 + v0) * (beta * (x[a] - a0) + (x[phi] - phi0) / beta) - 0.25 * diff * diff;
+    sink.value(row, x[r] - bound);
+    sink.jacobian(row, r, 1.0);
+    sink.jacobian(row, a, -(0.5 * (u0 + v0) * beta - 0.5 * diff * beta));
+    sink.jacobian(row, phi, -(0.5 * (u0 + v0) / beta + 0.5 * diff / beta));
+    sink.hessian(row, a, a, 0.5 * beta * beta);
+    sink.hessian(row, phi, phi, 0.5 / (beta * beta));
+    sink.hessian(row, std::max(a, phi), std::min(a, phi), -0.5);
+    end_row(0, "rate-product");
+  };
+
+  for (int k = 0; k < K; ++k) {
+    if (!spec_.active[k]) continue;
+    for (int n = 0; n < N; ++n) {
+      const UplinkVars& v = uplink_[k][n];
+      if (v.r < 0) continue;
+      const UplinkExpansion& ex = uplink_expansion_[k][n];
+      distance_row(q_x_[n], q_y_[n], v.zeta, p.devices[k]);
+      // (34), Lemma 2 / Appendix C with p1 = P_k fixed: Phi1 <= B (Xi1 + Xi2 - Xi3).
+      const double x0 = p.uplink_snr_gain[k];
+      if (tau_[n] >= 0) {
+        const double y0 = ex.zeta0, z0 = ex.tau0, yz0 = y0 * z0;
+        const double s0 = x0 / yz0, k1 = s0 / (x0 + yz0);
+        const double y = x[v.zeta], z = x[tau_[n]];
+        // (B1): zeta*tau <= y0/(2 z0) tau^2 + z0/(2 y0) zeta^2
+        const double product_bound = y0 / (2.0 * z0) * z * z + z0 / (2.0 * y0) * y * y;
+        const double lower = std::log1p(s0) + s0 - k1 * (x0 + product_bound);
+        sink.value(row, x[v.phi] - b_ln * lower);
+        sink.jacobian(row, v.phi, 1.0);
+        sink.jacobian(row, v.zeta, b_ln * k1 * (z0 / y0) * y);
+        sink.jacobian(row, tau_[n], b_ln * k1 * (y0 / z0) * z);
+        sink.hessian(row, v.zeta, v.zeta, b_ln * k1 * z0 / y0);
+        sink.hessian(row, tau_[n], tau_[n], b_ln * k1 * y0 / z0);
+      } else {
+        // No interference possible in this slot (HD, or no downlink): (Lemma2_6) with x fixed,
+        // the tangent of the convex ln(1 + x0 / (zeta tau_c)) in zeta.
+        const double tau_c = ex.tau0, z0 = ex.zeta0 * tau_c, s0 = x0 / z0;
+        const double lower = std::log1p(s0) + s0 - s0 * (x0 + x[v.zeta] * tau_c) / (x0 + z0);
+        sink.value(row, x[v.phi] - b_ln * lower);
+        sink.jacobian(row, v.phi, 1.0);
+        sink.jacobian(row, v.zeta, b_ln * s0 * tau_c / (x0 + z0));
+      }
+      end_row(0, "uplink-phi");
+      product_row(v.r, v.a, v.phi, ex.a0, ex.phi0, ex.beta);
+    }
+    for (int n = 0; n < N; ++n) {
+      const DownlinkVars& v = downlink_[k][n];
+      if (v.r < 0) continue;
+      const DownlinkExpansion& ex = downlink_expansion_[k][n];
+      // (35), (Lemma2_6) with x = g p~ = g s^2, z = zeta: Phi2 <= B (Xi4 + Xi5 - Xi6), where
+      // Xi5 = 2 sqrt(x0 x) / z0 = 2 g sqrt(p~0) s / z0 is linear in the amplitude s.
+      const double g = p.downlink_snr_gain;
+      const double x0 = g * ex.p0, z0 = ex.zeta0, s0 = x0 / z0;
+      const double amp = x[v.p], zeta = x[zeta_downlink_[n]];
+      const double xi6 = x0 / (z0 * (x0 + z0));
+      const double lower = std::log1p(s0) - s0 + 2.0 * g * std::sqrt(ex.p0) * amp / z0 - xi6 * (g * amp * amp + zeta);
+      sink.value(row, x[v.phi] - b_ln * lower);
+      sink.jacobian(row, v.phi, 1.0);
+      sink.jacobian(row, v.p, -b_ln * (2.0 * g * std::sqrt(ex.p0) / z0 - 2.0 * xi6 * g * amp));
+      sink.jacobian(row, zeta_downlink_[n], b_ln * xi6);
+      sink.hessian(row, v.p, v.p, 2.0 * b_ln * xi6 * g);
+      end_row(0, "downlink-phi");
+      product_row(v.r, v.a, v.phi, ex.a0, ex.phi0, ex.beta);
+    }
+  }
+  for (int n = 0; n < N; ++n)
+    if (zeta_downlink_[n] >= 0) distance_row(q_x_[n], q_y_[n], zeta_downlink_[n], p.gateway);
+  // (P12:d): 1 + phi P_U / sigma^2 * sum_k s_k[n]^2 <= tau[n].
+  for (int n = 0; n < N; ++n) {
+    if (tau_[n] < 0) continue;
+    double v = 1.0 - x[tau_[n]];
+    for (int k = 0; k < K; ++k) {
+      const int s = downlink_[k][n].p;
+      if (s >= 0) v += p.interference_gain * x[s] * x[s];
+    }
+    sink.value(row, v);
+    for (int k = 0; k < K; ++k) {
+      const int s = downlink_[k][n].p;
+      if (s < 0) continue;
+      sink.jacobian(row, s, 2.0 * p.interference_gain * x[s]);
+      sink.hessian(row, s, s, 2.0 * p.interference_gain);
+    }
+    sink.jacobian(row, tau_[n], -1.0);
+    end_row(0, "interference");
+  }
+  // (P1:h) bandwidth and (P1:m) UAV power per slot.
+  if (!spec_.resources_fixed) {
+    for (int n = 0; n < N; ++n) {
+      auto sum_row = [&](auto index_of) {
+        double v = 0;
+        for (int k = 0; k < K; ++k) if (index_of(k) >= 0) v += x[index_of(k)];
+        sink.value(row, v);
+        for (int k = 0; k < K; ++k) if (index_of(k) >= 0) sink.jacobian(row, index_of(k), 1.0);
+        end_row(1.0, "bandwidth-or-power");
+      };
+      bool up = false, down = false;
+      for (int k = 0; k < K; ++k) {
+        up = up || uplink_[k][n].a >= 0;
+        down = down || downlink_[k][n].a >= 0;
+      }
+      if (up) sum_row([&](int k) { return uplink_[k][n].a; });
+      if (down) {
+        sum_row([&](int k) { return downlink_[k][n].a; });
+        double power = 0;  // sum_k s_k^2 <= 1
+        for (int k = 0; k < K; ++k) {
+          const int s = downlink_[k][n].p;
+          if (s >= 0) power += x[s] * x[s];
+        }
+        sink.value(row, power);
+        for (int k = 0; k < K; ++k) {
+          const int s = downlink_[k][n].p;
+          if (s < 0) continue;
+          sink.jacobian(row, s, 2.0 * x[s]);
+          sink.hessian(row, s, s, 2.0);
+        }
+        end_row(1.0, "uav-power");
+      }
+    }
+  }
+  // (P1:k) speed: |q~[n] - q~[n-1]|^2 <= (V delta / H)^2.
+  if (!spec_.trajectory_fixed) {
+    for (int n = 1; n < N; ++n) {
+      // Written relative to the step, |dq~|^2 / step^2 <= 1 - 1e-6, so that Ipopt's absolute
+      // feasibility tolerance is a relative one and the evaluator's 1e-6 is never reached.
+      const double w = 1.0 / (p.max_step * p.max_step);
+      const double dx = x[q_x_[n]] - x[q_x_[n - 1]], dy = x[q_y_[n]] - x[q_y_[n - 1]];
+      sink.value(row, w * (dx * dx + dy * dy));
+      sink.jacobian(row, q_x_[n], 2.0 * w * dx);
+      sink.jacobian(row, q_x_[n - 1], -2.0 * w * dx);
+      sink.jacobian(row, q_y_[n], 2.0 * w * dy);
+      sink.jacobian(row, q_y_[n - 1], -2.0 * w * dy);
+      sink.hessian(row, q_x_[n], q_x_[n], 2.0 * w);
+      sink.hessian(row, q_x_[n - 1], q_x_[n - 1], 2.0 * w);
+      sink.hessian(row, q_x_[n], q_x_[n - 1], -2.0 * w);
+      sink.hessian(row, q_y_[n], q_y_[n], 2.0 * w);
+      sink.hessian(row, q_y_[n - 1], q_y_[n - 1], 2.0 * w);
+      sink.hessian(row, q_y_[n], q_y_[n - 1], -2.0 * w);
+      end_row(1.0 - 1e-6, "speed");
+    }
+  }
+  // Per device: X_k = delta sum r1 <= S_k (1+cap); Y_k = delta sum r2 <= X_k; served (P13:e).
+  const double d = p.slot_s;
+  for (int k = 0; k < K; ++k) {
+    if (!spec_.active[k]) continue;
+    double collected = 0, delivered = 0;
+    for (int n = 0; n < N; ++n) {
+      if (uplink_[k][n].r >= 0) collected += d * x[uplink_[k][n].r];
+      if (downlink_[k][n].r >= 0) delivered += d * x[downlink_[k][n].r];
+    }
+    sink.value(row, collected);
+    for (int n = 0; n < N; ++n) if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, d);
+    end_row(p.data_mbit[k] * (1.0 + spec_.collect_cap_margin), "collect-cap");
+    sink.value(row, delivered - collected);
+    for (int n = 0; n < N; ++n) {
+      if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, -d);
+      if (downlink_[k][n].r >= 0) sink.jacobian(row, downlink_[k][n].r, d);
+    }
+    end_row(0, "deliver-le-collect");
+    // (P13:e): lambda_k S_k (1 + margin) <= Y_k (X_k >= Y_k then holds too).
+    if (spec_.goal != Goal::MinRatio || spec_.ratio_set[k]) {
+      const double need = p.data_mbit[k] * (1.0 + spec_.served_margin);
+      const int served_var = spec_.goal == Goal::MinRatio ? ratio_ : lambda_[k];
+      sink.value(row, need * x[served_var] - delivered);
+      sink.jacobian(row, served_var, need);
+      for (int n = 0; n < N; ++n) if (downlink_[k][n].r >= 0) sink.jacobian(row, downlink_[k][n].r, -d);
+      end_row(0, "served");
+    }
+  }
+  // (P13:g), safe form of MODEL.md: held[n] = sum_k X_k[n] - Y_k[n-1] <= C. With Y_k <= X_k
+  // and uplink bits trimmed to the modeled ones this bounds the bits really held. The
+  // conservative variant counts S_k from the first uplink slot on instead of X_k[n].
+  auto uplink_inflow = [&](int k, int n, auto emit) {  // modeled bits entering the cache in slot n
+    if (spec_.conservative_cache) {
+      if (n + 1 != p.windows[k].uplink_first) return;
+      if (spec_.goal == Goal::ServedPenalized) emit(lambda_[k], p.data_mbit[k], true);
+      else emit(-1, p.data_mbit[k], false);
+    } else if (uplink_[k][n].r >= 0) {
+      emit(uplink_[k][n].r, d, true);
+    }
+  };
+  if (spec_.running_sum_cache) {
+    for (int n = 0; n < N; ++n) {
+      // hold[n] - hold[n-1] - inflow[n] + delta sum_k r2[k][n-1] = 0
+      double v = x[hold_[n]] - (n > 0 ? x[hold_[n - 1]] : 0.0);
+      for (int k = 0; k < K; ++k) {
+        if (!spec_.active[k]) continue;
+        uplink_inflow(k, n, [&](int var, double coef, bool is_var) { v -= is_var ? coef * x[var] : coef; });
+        if (n > 0 && downlink_[k][n - 1].r >= 0) v += d * x[downlink_[k][n - 1].r];
+      }
+      sink.value(row, v);
+      sink.jacobian(row, hold_[n], 1.0);
+      if (n > 0) sink.jacobian(row, hold_[n - 1], -1.0);
+      for (int k = 0; k < K; ++k) {
+        if (!spec_.active[k]) continue;
+        uplink_inflow(k, n, [&](int var, double coef, bool is_var) { if (is_var) sink.jacobian(row, var, -coef); });
+        if (n > 0 && downlink_[k][n - 1].r >= 0) sink.jacobian(row, downlink_[k][n - 1].r, d);
+      }
+      end_row(0, "cache-running-sum", 0.0);
+    }
+  } else {
+    for (int n = 0; n < N; ++n) {
+      double v = 0;
+      for (int k = 0; k < K; ++k) {
+        if (!spec_.active[k]) continue;
+        for (int l = 0; l <= n; ++l)
+          uplink_inflow(k, l, [&](int var, double coef, bool is_var) { v += is_var ? coef * x[var] : coef; });
+        for (int l = 0; l < n; ++l) if (downlink_[k][l].r >= 0) v -= d * x[downlink_[k][l].r];
+      }
+      sink.value(row, v);
+      for (int k = 0; k < K; ++k) {
+        if (!spec_.active[k]) continue;
+        for (int l = 0; l <= n; ++l)
+          uplink_inflow(k, l, [&](int var, double coef, bool is_var) { if (is_var) sink.jacobian(row, var, coef); });
+        for (int l = 0; l < n; ++l) if (downlink_[k][l].r >= 0) sink.jacobian(row, downlink_[k][l].r, -d);
+      }
+      end_row(p.cache_mbit, "cache");
+    }
+  }
+  // (P3:b): sum lambda >= lambda_thresh, written -sum lambda <= -lambda_thresh.
+  if (spec_.goal == Goal::ThroughputPenalized) {
+    double v = 0;
+    for (int k = 0; k < K; ++k) if (lambda_[k] >= 0) v -= x[lambda_[k]];
+    sink.value(row, v);
+    for (int k = 0; k < K; ++k) if (lambda_[k] >= 0) sink.jacobian(row, lambda_[k], -1.0);
+    end_row(-spec_.min_served, "min-served");
+  }
+}
+
+Iterate ConvexSubproblem::to_iterate(const double* x) const {
+  const ScaledProblem& p = problem_;
+  const int K = p.num_devices, N = p.num_slots;
+  Iterate it;
+  it.q.resize(N);
+  for (int n = 0; n < N; ++n) it.q[n] = {x[q_x_[n]], x[q_y_[n]]};
+  auto zeros = [&] { return std::vector<std::vector<double>>(K, std::vector<double>(N, 0.0)); };
+  it.a1 = zeros(); it.a2 = zeros(); it.p2 = zeros(); it.r1 = zeros(); it.r2 = zeros();
+  it.lambda.assign(K, 0.0);
+  for (int k = 0; k < K; ++k) {
+    for (int n = 0; n < N; ++n) {
+      if (uplink_[k][n].r >= 0) {
+        it.a1[k][n] = x[uplink_[k][n].a];
+        it.r1[k][n] = x[uplink_[k][n].r];
+      }
+      if (downlink_[k][n].r >= 0) {
+        it.a2[k][n] = x[downlink_[k][n].a];
+        it.p2[k][n] = x[downlink_[k][n].p] * x[downlink_[k][n].p];
+        it.r2[k][n] = x[downlink_[k][n].r];
+      }
+    }
+    if (lambda_[k] >= 0) it.lambda[k] = x[lambda_[k]];
+  }
+  if (ratio_ >= 0) it.ratio = x[ratio_];
+  return it;
+}
+
+std::string ConvexSubproblem::row_name(int row) const {
+  struct NameSink : Sink {
+    int wanted;
+    std::string name;
+    void row_bounds(int r, double, double, const char* family) override {
+      if (r == wanted) name = family;
+    }
+  } sink;
+  sink.wanted = row;
+  traverse(start_.data(), sink);
+  std::ostringstream out;
+  out << sink.name << " (row " << row << ")";
+  return out.str();
+}
+
+}  // namespace uavrelay::sca

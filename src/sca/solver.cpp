@@ -1,0 +1,633 @@
+// The outer loops: Algorithm 1 (FD) / 2 (HD) for max-served, Algorithm 3 / 4 for
+// max-throughput, and the certification that turns the last SCA point into a plan the
+// evaluator passes. Each iteration reads like the paper: approximate, solve, evaluate, test.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "sca/formulation.hpp"
+#include "sca/ipopt_adapter.hpp"
+#include "uavrelay/channel.hpp"
+#include "uavrelay/solve.hpp"
+
+namespace uavrelay {
+
+namespace {
+
+using namespace sca;
+
+constexpr double kRatioReached = 1.0 - 1e-9;
+
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+double sum_slots(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+// Everything one solve shares: the data, the clock, the history.
+class Engine {
+ public:
+  Engine(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress)
+      : scenario_(scenario), settings_(settings), progress_(progress),
+        problem_(make_scaled_problem(scenario, settings.duplex)) {
+    for (int k = 0; k < problem_.num_devices; ++k)
+      servable_.push_back(problem_.windows[k].uplink_length() > 0 && problem_.windows[k].downlink_length() > 0);
+  }
+
+  const ScaledProblem& problem() const { return problem_; }
+  const std::vector<bool>& servable() const { return servable_; }
+  std::vector<IterationRecord>& history() { return history_; }
+  int ipopt_iterations() const { return ipopt_iterations_; }
+  double elapsed() const { return clock_.seconds(); }
+  bool out_of_time() const { return settings_.time_limit_s > 0 && elapsed() >= settings_.time_limit_s; }
+
+  // What every subproblem of this solve shares: the method's fixed variables, the variants.
+  SubproblemSpec base_spec(const std::vector<bool>& active) const {
+    SubproblemSpec spec;
+    spec.active = active;
+    spec.trajectory_fixed = settings_.method == Method::FixedTrajectory;
+    spec.resources_fixed = settings_.method == Method::FixedResources;
+    spec.conservative_cache = spec.resources_fixed;
+    spec.balanced_product_split = settings_.balanced_product_split;
+    spec.running_sum_cache = settings_.running_sum_cache;
+    spec.served_margin = settings_.served_margin;
+    spec.collect_cap_margin = 10 * settings_.served_margin;
+    double total = 0;
+    for (double s : problem_.data_mbit) total += s;
+    spec.throughput_scale = std::max(1e-9, total / std::max(1, problem_.num_devices));
+    spec.ratio_set.assign(problem_.num_devices, false);
+    return spec;
+  }
+
+  // Psi^(0): the straight line with the equal shares of MODEL.md in every active device's
+  // windows and no bits yet (r = 0, lambda = 0). It is feasible for (P13) by construction,
+  // so (P13_1) is not needed to find a start (see docs/ALGORITHM.md).
+  Iterate initial_point(const std::vector<bool>& active) const {
+    const int K = problem_.num_devices, N = problem_.num_slots;
+    Iterate x;
+    for (const Vec2& q : straight_line(scenario_)) x.q.push_back({q.x / problem_.altitude_m, q.y / problem_.altitude_m});
+    auto zeros = [&] { return std::vector<std::vector<double>>(K, std::vector<double>(N, 0.0)); };
+    x.a1 = zeros(); x.a2 = zeros(); x.p2 = zeros(); x.r1 = zeros(); x.r2 = zeros();
+    x.lambda.assign(K, 0.0);
+    const double share = 1.0 / K;
+    for (int k = 0; k < K; ++k) {
+      if (!active[k]) continue;
+      for (int n = 0; n < N; ++n) {
+        if (problem_.in_uplink(k, n)) x.a1[k][n] = share;
+        if (problem_.in_downlink(k, n)) { x.a2[k][n] = share; x.p2[k][n] = share; }
+      }
+    }
+    return x;
+  }
+
+  // The point a certified plan describes (for max-throughput starts).
+  Iterate point_from_plan(const Plan& plan) const {
+    const int K = problem_.num_devices, N = problem_.num_slots;
+    Iterate x = initial_point(std::vector<bool>(K, false));
+    const PlanRates rates = plan_rates(scenario_, plan);
+    for (int n = 0; n < N; ++n)
+      x.q[n] = {plan.trajectory_m[n].x / problem_.altitude_m, plan.trajectory_m[n].y / problem_.altitude_m};
+    for (int k = 0; k < K; ++k) {
+      const DevicePlan& d = plan.devices[k];
+      for (int n = 0; n < N; ++n) {
+        if (problem_.in_uplink(k, n)) {
+          x.a1[k][n] = d.uplink_bandwidth[n];
+          x.r1[k][n] = rates.uplink_bps[k][n] / 1e6;
+        }
+        if (problem_.in_downlink(k, n)) {
+          x.a2[k][n] = d.downlink_bandwidth[n];
+          x.p2[k][n] = d.downlink_power_w[n] / scenario_.uav_power_w;
+          x.r2[k][n] = rates.downlink_bps[k][n] / 1e6;
+        }
+      }
+      x.lambda[k] = d.served ? 1.0 : 0.0;
+    }
+    x.ratio = 1.0;
+    return x;
+  }
+
+  // Brings a subproblem's solution back onto a point where every approximation is exact:
+  // bounds and budgets clipped, rates no larger than the true a * Phi, bits consistent
+  // (Y <= X <= S (1+cap)), lambda and the ratio no larger than the bits support.
+  Iterate tighten(Iterate x, const SubproblemSpec& spec) const {
+    const ScaledProblem& p = problem_;
+    const int K = p.num_devices, N = p.num_slots;
+    x.q.front() = p.start;
+    x.q.back() = p.end;
+    for (int k = 0; k < K; ++k) {
+      for (int n = 0; n < N; ++n) {
+        const bool up = spec.active[k] && p.in_uplink(k, n), down = spec.active[k] && p.in_downlink(k, n);
+        x.a1[k][n] = up ? std::clamp(x.a1[k][n], 0.0, 1.0) : 0.0;
+        x.a2[k][n] = down ? std::clamp(x.a2[k][n], 0.0, 1.0) : 0.0;
+        x.p2[k][n] = down ? std::clamp(x.p2[k][n], 0.0, 1.0) : 0.0;
+        if (!up) x.r1[k][n] = 0;
+        if (!down) x.r2[k][n] = 0;
+      }
+      if (!spec.active[k]) x.lambda[k] = 0;
+    }
+    for (int n = 0; n < N; ++n) {  // (P1:h), (P1:m) budgets, scaled back if Ipopt overshot
+      double up = 0, down = 0, power = 0;
+      for (int k = 0; k < K; ++k) { up += x.a1[k][n]; down += x.a2[k][n]; power += x.p2[k][n]; }
+      for (int k = 0; k < K; ++k) {
+        if (up > 1) x.a1[k][n] /= up;
+        if (down > 1) x.a2[k][n] /= down;
+        if (power > 1) x.p2[k][n] /= power;
+      }
+    }
+    const LinkState st = link_state(p, x);
+    double worst_ratio = 1.0;
+    for (int k = 0; k < K; ++k) {
+      if (!spec.active[k]) continue;
+      double collected = 0, delivered = 0;
+      for (int n = 0; n < N; ++n) {
+        x.r1[k][n] = std::clamp(x.r1[k][n], 0.0, std::max(0.0, x.a1[k][n] * st.phi_uplink[k][n]));
+        x.r2[k][n] = std::clamp(x.r2[k][n], 0.0, std::max(0.0, x.a2[k][n] * st.phi_downlink[k][n]));
+        collected += p.slot_s * x.r1[k][n];
+        delivered += p.slot_s * x.r2[k][n];
+      }
+      const double cap = p.data_mbit[k] * (1.0 + spec.collect_cap_margin);
+      if (collected > cap) {
+        for (int n = 0; n < N; ++n) x.r1[k][n] *= cap / collected;
+        collected = cap;
+      }
+      if (delivered > collected) {
+        for (int n = 0; n < N; ++n) x.r2[k][n] *= collected / std::max(delivered, 1e-300);
+        delivered = collected;
+      }
+      const double supported = delivered / (p.data_mbit[k] * (1.0 + spec.served_margin));
+      x.lambda[k] = std::clamp(std::min(x.lambda[k], supported), 0.0, 1.0);
+      if (spec.ratio_set.size() == static_cast<std::size_t>(K) && spec.ratio_set[k])
+        worst_ratio = std::min(worst_ratio, supported);
+    }
+    x.ratio = std::clamp(std::min(x.ratio, worst_ratio), 0.0, 1.0);
+    return x;
+  }
+
+  // The true objective of a goal at a point (no approximation), and sum_k Y_k.
+  double delivered_mbit(const Iterate& x) const {
+    double total = 0;
+    for (int k = 0; k < problem_.num_devices; ++k) total += problem_.slot_s * sum_slots(x.r2[k]);
+    return total;
+  }
+  double phase_objective(const SubproblemSpec& spec, const Iterate& x) const {
+    double lambda_sum = 0, penalty = 0;
+    for (double l : x.lambda) { lambda_sum += l; penalty += l * (l - 1.0); }
+    switch (spec.goal) {
+      case Goal::ServedPenalized: return lambda_sum + spec.mu * penalty;
+      case Goal::ThroughputPenalized: return delivered_mbit(x) / spec.throughput_scale + spec.mu * penalty;
+      case Goal::MinRatio:
+        return spec.ratio_weight * x.ratio + spec.throughput_weight * delivered_mbit(x) / spec.throughput_scale;
+    }
+    return 0;
+  }
+
+  struct Step {
+    bool ok = false;
+    Iterate next;
+    SubproblemSolution solution;
+  };
+
+  // One SCA iteration: approximate at `point`, solve, evaluate; recorded and reported.
+  Step iterate(const SubproblemSpec& spec, const Iterate& point, const std::string& phase, PrimalDual* warm) {
+    IterationRecord rec;
+    rec.iteration = static_cast<int>(history_.size()) + 1;
+    rec.phase = phase;
+    rec.mu = spec.mu;
+    Stopwatch watch;
+    // Approximate: build the convex subproblem around the point.
+    ConvexSubproblem subproblem(problem_, spec, point);
+    rec.approximate_s = watch.seconds();
+    // Solve.
+    IpoptOptions options;
+    options.tolerance = settings_.ipopt_tolerance;
+    options.max_iterations = settings_.ipopt_max_iterations;
+    options.print_level = settings_.ipopt_print_level;
+    options.warm_start = settings_.warm_start;
+    options.mu_strategy = settings_.ipopt_mu_strategy;
+    if (settings_.time_limit_s > 0) options.max_cpu_s = std::max(0.01, settings_.time_limit_s - elapsed());
+    const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
+    Step step;
+    step.solution = solve_subproblem(subproblem, options, warm_fits ? warm : nullptr);
+    rec.solve_s = watch.seconds() - rec.approximate_s;
+    rec.subproblem_status = step.solution.status;
+    rec.ipopt_iterations = step.solution.iterations;
+    rec.max_violation = step.solution.max_violation;
+    ipopt_iterations_ += step.solution.iterations;
+    // Evaluate: the new point, made exact, and its true objective.
+    if (step.solution.usable()) {
+      step.next = tighten(subproblem.to_iterate(step.solution.solution.x.data()), spec);
+      step.ok = true;
+      if (warm != nullptr) *warm = step.solution.solution;
+    } else {
+      step.next = point;
+    }
+    for (double l : step.next.lambda) { rec.lambda_sum += l; rec.penalty += l * (l - 1.0); }
+    rec.objective = phase_objective(spec, step.next);
+    for (int k = 0; k < problem_.num_devices; ++k) {
+      if (!spec.active[k]) continue;
+      if (spec.goal == Goal::MinRatio) {
+        const double delivered = problem_.slot_s * sum_slots(step.next.r2[k]);
+        if (delivered >= problem_.data_mbit[k]) ++rec.served_rounded;
+      } else if (step.next.lambda[k] >= 0.5) {
+        ++rec.served_rounded;
+      }
+    }
+    rec.evaluate_s = watch.seconds() - rec.approximate_s - rec.solve_s;
+    rec.elapsed_s = elapsed();
+    history_.push_back(rec);
+    if (progress_) progress_(rec);
+    return step;
+  }
+
+  // The plan a point describes for the devices in `set` (others get nothing, except in
+  // max-throughput where `partial` devices keep what they deliver). Unless the resources are
+  // fixed, bandwidth is trimmed so that the true rates equal the modeled ones: the bits the
+  // plan really collects are then exactly those the cache bound counted.
+  Plan extract_plan(const Iterate& x, const std::vector<bool>& keep, const std::vector<bool>& claimed) const {
+    const ScaledProblem& p = problem_;
+    const int K = p.num_devices, N = p.num_slots;
+    Plan plan = empty_plan(scenario_, settings_.duplex);
+    plan.objective = settings_.objective;
+    plan.method = to_string(settings_.method);
+    for (int n = 0; n < N; ++n) plan.trajectory_m[n] = {x.q[n].x * p.altitude_m, x.q[n].y * p.altitude_m};
+    const bool fixed = settings_.method == Method::FixedResources;
+    for (int k = 0; k < K; ++k) {
+      DevicePlan& d = plan.devices[k];
+      d.served = claimed[k];
+      if (!keep[k]) continue;
+      for (int n = 0; n < N; ++n) {
+        if (p.in_uplink(k, n)) {
+          d.uplink_bandwidth[n] = x.a1[k][n];
+          d.uplink_power_w[n] = scenario_.devices[k].power_w;
+        }
+        if (p.in_downlink(k, n)) {
+          d.downlink_bandwidth[n] = x.a2[k][n];
+          d.downlink_power_w[n] = x.p2[k][n] * scenario_.uav_power_w;
+        }
+      }
+    }
+    if (fixed) return plan;
+    // Downlink first (its power changes the uplink interference), then the uplink.
+    PlanRates rates = plan_rates(scenario_, plan);
+    for (int k = 0; k < K; ++k) {
+      if (!keep[k]) continue;
+      for (int n = 0; n < N; ++n) {
+        if (!p.in_downlink(k, n)) continue;
+        const double want = x.r2[k][n] * 1e6, have = rates.downlink_bps[k][n];
+        DevicePlan& d = plan.devices[k];
+        if (want <= 0 || have <= 0) {
+          d.downlink_bandwidth[n] = 0;
+          d.downlink_power_w[n] = 0;
+        } else {
+          d.downlink_bandwidth[n] *= std::min(1.0, want / have);
+        }
+      }
+    }
+    rates = plan_rates(scenario_, plan);
+    for (int k = 0; k < K; ++k) {
+      if (!keep[k]) continue;
+      for (int n = 0; n < N; ++n) {
+        if (!p.in_uplink(k, n)) continue;
+        const double want = x.r1[k][n] * 1e6, have = rates.uplink_bps[k][n];
+        DevicePlan& d = plan.devices[k];
+        if (want <= 0 || have <= 0) {
+          d.uplink_bandwidth[n] = 0;
+          d.uplink_power_w[n] = 0;
+        } else {
+          d.uplink_bandwidth[n] *= std::min(1.0, want / have);
+        }
+      }
+    }
+    return plan;
+  }
+
+  const Scenario& scenario() const { return scenario_; }
+  const Settings& settings() const { return settings_; }
+
+ private:
+  const Scenario& scenario_;
+  const Settings& settings_;
+  const ProgressCallback& progress_;
+  ScaledProblem problem_;
+  std::vector<bool> servable_;
+  Stopwatch clock_;
+  std::vector<IterationRecord> history_;
+  int ipopt_iterations_ = 0;
+};
+
+struct Certified {
+  bool ok = false;
+  Plan plan;
+  Evaluation evaluation;
+  Iterate point;
+  std::string message;
+};
+
+// Certification: fix the served set, re-solve (max-min of delivered/needed over the set, and
+// in max-throughput the delivered bits of everybody) until every device of the set gets
+// S_k (1 + margin); drop the weakest and try again when it cannot.
+Certified certify(Engine& engine, const Iterate& start, std::vector<bool> set, bool throughput,
+                  std::ostringstream& notes) {
+  const ScaledProblem& p = engine.problem();
+  const int K = p.num_devices;
+  const Settings& settings = engine.settings();
+  const bool partial = throughput && settings.method != Method::FixedResources;
+  Certified out;
+  while (true) {
+    const int wanted = static_cast<int>(std::count(set.begin(), set.end(), true));
+    std::vector<bool> active = partial ? engine.servable() : set;
+    SubproblemSpec spec = engine.base_spec(active);
+    spec.goal = Goal::MinRatio;
+    spec.ratio_set = set;
+    if (throughput) {
+      double total = 0;
+      for (double s : p.data_mbit) total += s;
+      spec.throughput_weight = 1.0;
+      spec.ratio_weight = 10.0 * total / spec.throughput_scale;  // serving the set comes first
+    }
+    Iterate x = start;
+    x.ratio = 1.0;
+    x = engine.tighten(x, spec);
+    if (wanted > 0) {
+      PrimalDual warm;
+      double previous = -std::numeric_limits<double>::infinity();
+      for (int it = 0; it < settings.certify_iterations && !engine.out_of_time(); ++it) {
+        if (x.ratio >= kRatioReached && !throughput) break;
+        Engine::Step step = engine.iterate(spec, x, "certify", &warm);
+        if (!step.ok) break;
+        x = step.next;
+        const double objective = engine.phase_objective(spec, x);
+        const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
+        previous = objective;
+        if (throughput && x.ratio >= kRatioReached && change < settings.objective_tolerance) break;
+        if (!throughput && change < 1e-7) break;  // stalled below the target
+      }
+    }
+    if (x.ratio >= kRatioReached || wanted == 0) {
+      std::vector<bool> keep = partial ? engine.servable() : set;
+      Plan plan = engine.extract_plan(x, keep, set);
+      Evaluation ev = evaluate(engine.scenario(), plan);
+      // Claims follow the evaluation (a partial device may happen to be served too).
+      bool set_served = true;
+      for (int k = 0; k < K; ++k) {
+        set_served = set_served && (!set[k] || ev.devices[k].served);
+        plan.devices[k].served = ev.devices[k].served;
+      }
+      ev = evaluate(engine.scenario(), plan);
+      if (ev.valid && set_served) {
+        out.ok = true;
+        out.plan = std::move(plan);
+        out.evaluation = std::move(ev);
+        out.point = x;
+        return out;
+      }
+      notes << "certification: evaluator rejected the plan for a set of " << wanted
+            << " (" << (ev.violations.empty() ? "served set short" : ev.violations.front().message) << "); ";
+    }
+    if (wanted == 0) {
+      out.message = "no plan passed the evaluator, even with no device served";
+      return out;
+    }
+    // Drop the weakest device of the set: the smallest share of its data delivered.
+    int weakest = -1;
+    double weakest_share = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < K; ++k) {
+      if (!set[k]) continue;
+      const double share = p.slot_s * sum_slots(x.r2[k]) / p.data_mbit[k];
+      if (share < weakest_share) { weakest_share = share; weakest = k; }
+    }
+    set[weakest] = false;
+    notes << "dropped " << engine.scenario().devices[weakest].id << " (" << std::round(weakest_share * 1000) / 10
+          << "% of its data); ";
+  }
+}
+
+struct PhaseResult {
+  SolveStatus status = SolveStatus::IterationLimit;
+  std::string message;
+  Iterate point;
+};
+
+// Algorithm 1 / 2: the penalized relaxation (P11) solved by SCA from Psi^(0).
+PhaseResult max_served_loop(Engine& engine) {
+  const Settings& settings = engine.settings();
+  const std::vector<bool>& active = engine.servable();
+  PhaseResult result;
+  Iterate point = engine.initial_point(active);
+  bool penalized = settings.relaxation_iterations == 0;
+  double mu = penalized ? settings.penalty_initial : 0.0;
+  double previous = -std::numeric_limits<double>::infinity();
+  PrimalDual warm;
+  int relax_iterations = 0;
+  for (int it = 1; it <= settings.max_iterations; ++it) {
+    if (engine.out_of_time()) {
+      result.status = SolveStatus::TimeLimit;
+      result.message = "time limit reached after " + std::to_string(it - 1) + " SCA iterations";
+      break;
+    }
+    SubproblemSpec spec = engine.base_spec(active);
+    spec.goal = Goal::ServedPenalized;
+    spec.mu = mu;
+    Engine::Step step = engine.iterate(spec, point, penalized ? "penalty" : "relax", &warm);
+    if (!step.ok) {
+      result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
+      result.message = "Ipopt: " + step.solution.status + " at SCA iteration " + std::to_string(it);
+      break;
+    }
+    point = step.next;
+    const double objective = engine.phase_objective(spec, point);
+    const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
+    previous = objective;
+    bool binary = true;
+    for (std::size_t k = 0; k < point.lambda.size(); ++k)
+      if (active[k]) binary = binary && std::min(point.lambda[k], 1.0 - point.lambda[k]) < settings.binary_tolerance;
+    // A binary, stationary point needs no more penalty: the relaxation is tight there (Remark 1).
+    if (binary && change < settings.objective_tolerance) {
+      result.status = SolveStatus::Converged;
+      result.message = "converged after " + std::to_string(it) + " SCA iterations";
+      break;
+    }
+    if (!penalized) {
+      ++relax_iterations;
+      if (relax_iterations >= settings.relaxation_iterations || change < settings.objective_tolerance) {
+        penalized = true;
+        mu = settings.penalty_initial;
+        previous = -std::numeric_limits<double>::infinity();
+      }
+      continue;
+    }
+    mu = std::min(settings.penalty_max, mu * settings.penalty_growth);
+  }
+  if (result.message.empty()) result.message = "iteration limit (" + std::to_string(settings.max_iterations) + ") reached";
+  result.point = point;
+  return result;
+}
+
+// Algorithm 3 / 4 from a certified start: (P2a) / (P5) by SCA, then certification.
+PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_served) {
+  const Settings& settings = engine.settings();
+  const std::vector<bool>& active = engine.servable();
+  PhaseResult result;
+  Iterate point = start;
+  double previous = -std::numeric_limits<double>::infinity();
+  PrimalDual warm;
+  for (int it = 1; it <= settings.max_iterations; ++it) {
+    if (engine.out_of_time()) {
+      result.status = SolveStatus::TimeLimit;
+      result.message = "time limit reached in the throughput phase";
+      break;
+    }
+    SubproblemSpec spec = engine.base_spec(active);
+    spec.goal = Goal::ThroughputPenalized;
+    spec.mu = settings.penalty_initial;
+    spec.min_served = min_served;
+    if (it == 1) point = engine.tighten(point, spec);
+    Engine::Step step = engine.iterate(spec, point, "throughput", &warm);
+    if (!step.ok) {
+      result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
+      result.message = "Ipopt: " + step.solution.status + " in the throughput phase";
+      break;
+    }
+    point = step.next;
+    const double objective = engine.phase_objective(spec, point);
+    const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
+    previous = objective;
+    if (change < settings.objective_tolerance) {
+      result.status = SolveStatus::Converged;
+      result.message = "converged after " + std::to_string(it) + " throughput iterations";
+      break;
+    }
+  }
+  if (result.message.empty()) result.message = "iteration limit reached in the throughput phase";
+  result.point = point;
+  return result;
+}
+
+std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active) {
+  std::vector<bool> set(x.lambda.size(), false);
+  for (std::size_t k = 0; k < set.size(); ++k) set[k] = active[k] && x.lambda[k] >= 0.5;
+  return set;
+}
+
+void finish(SolveResult& result, Engine& engine, double seconds) {
+  result.history = engine.history();
+  result.sca_iterations = static_cast<int>(result.history.size());
+  result.ipopt_iterations = engine.ipopt_iterations();
+  result.solve_s = seconds;
+  result.plan.summary.served = result.evaluation.served;
+  result.plan.summary.served_throughput_mbit = result.evaluation.served_throughput_bits / 1e6;
+  result.plan.summary.total_throughput_mbit = result.evaluation.total_throughput_bits / 1e6;
+  result.plan.summary.solve_s = seconds;
+  result.plan.summary.iterations = result.sca_iterations;
+}
+
+}  // namespace
+
+SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
+                  const Plan* start) {
+  SolveResult result;
+  const std::vector<std::string> bad = settings.validate();
+  if (!bad.empty()) {
+    result.status = SolveStatus::InvalidSettings;
+    for (const auto& b : bad) result.message += (result.message.empty() ? "" : "; ") + b;
+    return result;
+  }
+  require_valid(scenario);
+  Engine engine(scenario, settings, progress);
+  std::ostringstream notes;
+
+  // ---- max-served (Algorithm 1 / 2), or the start of max-throughput ----
+  Certified served;
+  PhaseResult phase;
+  if (settings.objective == Objective::MaxThroughput && start != nullptr) {
+    check_plan_shape(scenario, *start);
+    served.evaluation = evaluate(scenario, *start);
+    if (!served.evaluation.valid)
+      throw InputError({{"start", "the start plan does not pass the evaluator: " +
+                                      (served.evaluation.violations.empty() ? std::string("?")
+                                                                            : served.evaluation.violations.front().message)}});
+    served.ok = true;
+    served.plan = *start;
+    served.point = engine.point_from_plan(*start);
+    phase.status = SolveStatus::Converged;
+    phase.message = "started from the given plan";
+  } else {
+    phase = max_served_loop(engine);
+    served = certify(engine, phase.point, rounded_set(phase.point, engine.servable()), false, notes);
+    if (!served.ok) {
+      result.status = SolveStatus::CertificationFailed;
+      result.message = served.message + "; " + notes.str();
+      finish(result, engine, engine.elapsed());
+      return result;
+    }
+    served.point = engine.point_from_plan(served.plan);
+  }
+
+  if (settings.objective == Objective::MaxServed) {
+    result.status = phase.status;
+    result.message = phase.message + "; certified " + std::to_string(served.evaluation.served) + " served" +
+                     (notes.str().empty() ? "" : "; " + notes.str());
+    result.plan = std::move(served.plan);
+    result.evaluation = std::move(served.evaluation);
+    result.min_served = result.evaluation.served;
+    finish(result, engine, engine.elapsed());
+    return result;
+  }
+
+  // ---- max-throughput (Algorithm 3 / 4) ----
+  const int found = served.evaluation.served;
+  int required = settings.min_served >= 0 ? settings.min_served : found;
+  result.start_total_throughput_mbit = served.evaluation.total_throughput_bits / 1e6;
+  if (required > found) {
+    std::ostringstream msg;
+    msg << "cannot serve " << required << " devices"
+        << (required > scenario.num_devices() ? " (the scenario has only " + std::to_string(scenario.num_devices()) + ")" : "")
+        << "; the best found serves " << found;
+    if (!settings.allow_fewer) {
+      result.status = SolveStatus::TooFewServed;
+      result.message = msg.str();
+      result.min_served = required;
+      finish(result, engine, engine.elapsed());
+      return result;
+    }
+    notes << msg.str() << " (allow_fewer: planning for " << found << "); ";
+    required = found;
+  }
+  result.min_served = required;
+  PhaseResult throughput = max_throughput_loop(engine, served.point, required);
+  std::vector<bool> set = rounded_set(throughput.point, engine.servable());
+  if (std::count(set.begin(), set.end(), true) < required) {
+    set.assign(scenario.num_devices(), false);
+    for (int k = 0; k < scenario.num_devices(); ++k) set[k] = served.evaluation.devices[k].served;
+    notes << "throughput phase rounded to fewer than " << required << " served: kept the start's set; ";
+  }
+  Certified best = certify(engine, throughput.point, set, true, notes);
+  if (!best.ok || best.evaluation.served < required ||
+      best.evaluation.total_throughput_bits < served.evaluation.total_throughput_bits) {
+    notes << "the throughput plan was not better than its max-served start: kept the start; ";
+    best = served;
+  }
+  best.plan.objective = Objective::MaxThroughput;
+  best.evaluation = evaluate(scenario, best.plan);
+  result.status = throughput.status;
+  result.message = throughput.message + "; " + std::to_string(best.evaluation.served) + " served (at least " +
+                   std::to_string(required) + "), total " +
+                   std::to_string(best.evaluation.total_throughput_bits / 1e6) + " Mbit (start " +
+                   std::to_string(result.start_total_throughput_mbit) + ")" +
+                   (notes.str().empty() ? "" : "; " + notes.str());
+  result.plan = std::move(best.plan);
+  result.evaluation = std::move(best.evaluation);
+  finish(result, engine, engine.elapsed());
+  return result;
+}
+
+}  // namespace uavrelay
