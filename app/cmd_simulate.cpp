@@ -1,6 +1,7 @@
 // `uavrelay simulate SCENARIO PLAN [--trials T] [--seed S] [--rician-k-db G | --rician-k G]
 //  [--loop-fading none|rayleigh] [--threads N] [--json]`: Monte Carlo fading simulation of a
 // plan (docs/SIMULATE.md). Exit 0 done, 2 bad input.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +36,18 @@ std::string number_text(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", value);
   return buffer;
+}
+
+// "" when `text` is a whole number from 0 to 2^64 - 1, else what is wrong. (CLI11 alone would
+// wrap "-1" around to 2^64 - 1 and clamp larger numbers to it.)
+std::string seed_problem(std::string& text) {
+  const std::string largest = "18446744073709551615";
+  const std::size_t first_nonzero = std::min(text.find_first_not_of('0'), text.size());
+  const std::string digits = text.substr(first_nonzero);
+  const bool whole = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  const bool fits = digits.size() < largest.size() || (digits.size() == largest.size() && digits <= largest);
+  if (whole && fits) return "";
+  return "must be a whole number from 0 to 2^64-1, got \"" + text + "\"";
 }
 
 void require_readable(const std::string& path) {
@@ -94,7 +107,7 @@ void register_simulate(CLI::App& app, int& exit_code) {
   sub->add_option("plan", settings->plan_path, "Plan file (uavrelay-plan/1)")->required();
   sub->add_option("--trials", settings->trials, "Number of fading trials (>= 1)")->capture_default_str();
   sub->add_option("--seed", settings->seed, "Seed (0 .. 2^64-1); trial t draws from a stream derived from (seed, t)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Validator(seed_problem, "0..2^64-1"))
       ->capture_default_str();
   auto* k_db = sub->add_option("--rician-k-db", settings->rician_k_db_text,
                                "Rician factor G in dB (default: the scenario's rician_k_db); "

@@ -8,6 +8,8 @@
 // can carry bits does, the most work a plan of this size can ask for.
 #include <benchmark/benchmark.h>
 
+#include "sim/fading_model.hpp"
+
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/simulate.hpp"
@@ -77,6 +79,11 @@ void BM_Simulate10000Trials(benchmark::State& state) {
     checksum += result.mean_served;
     benchmark::DoNotOptimize(checksum);
   }
+  // Links that draw a gain in every trial: the unit of work.
+  const sim::FadingModel model(bench_scenario(), bench_plan());
+  std::size_t links = 0;
+  for (const auto& device : model.devices()) links += device.uplink.size() + device.downlink.size();
+  state.counters["links_per_trial"] = static_cast<double>(links);
   state.counters["trials_per_s"] = benchmark::Counter(10000.0 * static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
 }

@@ -1,6 +1,8 @@
 // The convex subproblem (P13) / (P21) and its derivatives. See formulation.hpp for units.
 #include "sca/formulation.hpp"
 
+#include "sca/bounds.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -216,6 +218,7 @@ void ConvexSubproblem::build_objective() {
   objective_constant_ = 0;
   // Linearized penalty (46): P^(j)(lambda) = sum lambda (2 lambda0 - 1) - lambda0^2.
   auto add_penalty = [&](int k, double weight) {
+    // mu * bounds::penalty_lower(lambda, l0) = mu (lambda (2 l0 - 1) - l0^2), negated.
     const double l0 = lambda0_[k];
     objective_gradient_[lambda_[k]] -= weight * spec_.mu * (2.0 * l0 - 1.0);
     objective_constant_ += weight * spec_.mu * l0 * l0;
@@ -302,8 +305,7 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
     }
     const double u0 = beta * a0, v0 = phi0 / beta;
     const double diff = beta * x[a] - x[phi] / beta;
-    const double bound = 0.25 * (u0 + v0) * (u0 + v0) +
-                         0.5 * (u0 + v0) * (beta * (x[a] - a0) + (x[phi] - phi0) / beta) - 0.25 * diff * diff;
+    const double bound = bounds::product_lower(x[a], x[phi], a0, phi0, beta);
     sink.value(row, x[r] - bound);
     sink.jacobian(row, r, 1.0);
     sink.jacobian(row, a, -(0.5 * (u0 + v0) * beta - 0.5 * diff * beta));
@@ -327,9 +329,8 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
         const double y0 = ex.zeta0, z0 = ex.tau0, yz0 = y0 * z0;
         const double s0 = x0 / yz0, k1 = s0 / (x0 + yz0);
         const double y = x[v.zeta], z = x[tau_[n]];
-        // (B1): zeta*tau <= y0/(2 z0) tau^2 + z0/(2 y0) zeta^2
-        const double product_bound = y0 / (2.0 * z0) * z * z + z0 / (2.0 * y0) * y * y;
-        const double lower = std::log1p(s0) + s0 - k1 * (x0 + product_bound);
+        // (Lemma2_5) with x = x0 fixed, the product zeta*tau bounded by (B1).
+        const double lower = bounds::log_ratio3_lower(x0, y, z, x0, y0, z0);
         sink.value(row, x[v.phi] - b_ln * lower);
         sink.jacobian(row, v.phi, 1.0);
         sink.jacobian(row, v.zeta, b_ln * k1 * (z0 / y0) * y);
@@ -340,7 +341,7 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
         // No interference possible in this slot (HD, or no downlink): (Lemma2_6) with x fixed,
         // the tangent of the convex ln(1 + x0 / (zeta tau_c)) in zeta.
         const double tau_c = ex.tau0, z0 = ex.zeta0 * tau_c, s0 = x0 / z0;
-        const double lower = std::log1p(s0) + s0 - s0 * (x0 + x[v.zeta] * tau_c) / (x0 + z0);
+        const double lower = bounds::log_ratio2_lower(x0, x[v.zeta] * tau_c, x0, z0);
         sink.value(row, x[v.phi] - b_ln * lower);
         sink.jacobian(row, v.phi, 1.0);
         sink.jacobian(row, v.zeta, b_ln * s0 * tau_c / (x0 + z0));
@@ -355,10 +356,10 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
       // (35), (Lemma2_6) with x = g p~ = g s^2, z = zeta: Phi2 <= B (Xi4 + Xi5 - Xi6), where
       // Xi5 = 2 sqrt(x0 x) / z0 = 2 g sqrt(p~0) s / z0 is linear in the amplitude s.
       const double g = p.downlink_snr_gain;
-      const double x0 = g * ex.p0, z0 = ex.zeta0, s0 = x0 / z0;
+      const double x0 = g * ex.p0, z0 = ex.zeta0;
       const double amp = x[v.p], zeta = x[zeta_downlink_[n]];
       const double xi6 = x0 / (z0 * (x0 + z0));
-      const double lower = std::log1p(s0) - s0 + 2.0 * g * std::sqrt(ex.p0) * amp / z0 - xi6 * (g * amp * amp + zeta);
+      const double lower = bounds::log_ratio2_lower(g * amp * amp, zeta, x0, z0);
       sink.value(row, x[v.phi] - b_ln * lower);
       sink.jacobian(row, v.phi, 1.0);
       sink.jacobian(row, v.p, -b_ln * (2.0 * g * std::sqrt(ex.p0) / z0 - 2.0 * xi6 * g * amp));

@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+"""Draw the UAV trajectory of one or more plans over their scenario (like the paper's Fig. 3).
+
+    /usr/bin/python3 scripts/plot_plan.py SCENARIO PLAN [PLAN ...] -o OUT.png [--labels FD,HD]
+
+One panel per plan, side by side: the gateway (GW), the devices (filled when the plan claims
+them served, hollow when not), the start and end points, and the trajectory as a line with one
+dot per slot. Devices carry their ids as small labels. Needs only matplotlib (Agg backend).
+"""
+import argparse
+import json
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load_json(path, what):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        sys.exit(f"plot_plan.py: {path}: cannot open the {what}: {e.strerror}")
+    except json.JSONDecodeError as e:
+        sys.exit(f"plot_plan.py: {path}: not valid JSON ({e})")
+
+
+def point(p, where):
+    if not (isinstance(p, (list, tuple)) and len(p) == 2):
+        sys.exit(f"plot_plan.py: {where}: expected [x, y], got {p!r}")
+    return float(p[0]), float(p[1])
+
+
+def square_limits(points):
+    """A square view holding every point: 0..x when all points are in the first quadrant
+    (the generator's area is 0..x with the gateway at (0, x)), with a small margin."""
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    lo = min(0.0, min(xs), min(ys))
+    hi = max(max(xs), max(ys))
+    if hi <= lo:
+        hi = lo + 1.0
+    margin = 0.04 * (hi - lo)
+    return lo - margin, hi + margin
+
+
+def panel_label(index, count, text):
+    return f"({chr(ord('a') + index)}) {text}" if count > 1 else text
+
+
+def default_label(plan):
+    duplex = str(plan.get("duplex", "?")).upper()
+    method = plan.get("method", "")
+    objective = plan.get("objective", "")
+    parts = [duplex]
+    if method and method != "sca":
+        parts.append(method)
+    if objective and objective != "max-served":
+        parts.append(objective)
+    return ", ".join(parts)
+
+
+def draw(ax, scenario, plan, title, limits):
+    gateway = point(scenario["gateway_m"], "scenario gateway_m")
+    start = point(scenario["uav"]["start_m"], "scenario uav.start_m")
+    end = point(scenario["uav"]["end_m"], "scenario uav.end_m")
+    devices = scenario["devices"]
+    traj = [point(q, f"plan trajectory_m[{i}]") for i, q in enumerate(plan["trajectory_m"])]
+    claims = {d.get("id"): bool(d.get("served", False)) for d in plan.get("devices", [])}
+
+    served = [d for d in devices if claims.get(d["id"], False)]
+    unserved = [d for d in devices if not claims.get(d["id"], False)]
+
+    # Trajectory: a line with one dot per slot.
+    ax.plot([q[0] for q in traj], [q[1] for q in traj], "-", color="tab:blue", lw=1.4, zorder=2,
+            label="UAV trajectory")
+    ax.plot([q[0] for q in traj], [q[1] for q in traj], "o", color="tab:blue", ms=2.6, zorder=3,
+            label=f"UAV position per slot ({len(traj)} slots)")
+
+    # Devices.
+    if served:
+        ax.scatter([d["position_m"][0] for d in served], [d["position_m"][1] for d in served], s=36,
+                   marker="o", color="tab:green", edgecolors="darkgreen", zorder=4,
+                   label=f"served device ({len(served)})")
+    if unserved:
+        ax.scatter([d["position_m"][0] for d in unserved], [d["position_m"][1] for d in unserved], s=36,
+                   marker="s", facecolors="none", edgecolors="tab:red", linewidths=1.2, zorder=4,
+                   label=f"unserved device ({len(unserved)})")
+    # Ids: up-right of the marker, unless another device is close: then away from it.
+    positions = [point(d["position_m"], f"device {d.get('id')} position_m") for d in devices]
+    near = 0.08 * (limits[1] - limits[0])
+    landmarks = [gateway, start, end]
+    for i, d in enumerate(devices):
+        x, y = positions[i]
+        dx, dy = 0.7071, 0.7071
+        others = [(math.hypot(ox - x, oy - y), ox, oy)
+                  for j, (ox, oy) in enumerate(positions + landmarks) if j != i]
+        if others:
+            dist, ox, oy = min(others)
+            if 0 < dist < near:
+                dx, dy = (x - ox) / dist, (y - oy) / dist
+        ax.annotate(str(d["id"]), (x, y), xytext=(6 * dx, 6 * dy), textcoords="offset points", fontsize=6.5,
+                    color="0.25", zorder=5, ha="left" if dx >= -0.3 else "right",
+                    va="bottom" if dy >= -0.3 else "top")
+
+    # Gateway, start and end.
+    ax.scatter([gateway[0]], [gateway[1]], s=150, marker="^", color="black", zorder=6, label="gateway (GW)")
+    ax.annotate("GW", gateway, xytext=(8, -4), textcoords="offset points", fontsize=10, fontweight="bold")
+    ax.scatter([start[0]], [start[1]], s=110, marker="*", color="gold", edgecolors="black", linewidths=0.8,
+               zorder=6, label="start $q_I$")
+    ax.scatter([end[0]], [end[1]], s=70, marker="D", color="tab:purple", edgecolors="black", linewidths=0.8,
+               zorder=6, label="end $q_F$")
+
+    ax.set_xlim(*limits)
+    ax.set_ylim(*limits)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.set_title(f"{title}: served {len(served)} / {len(devices)}")
+    ax.legend(loc="best", fontsize=7.5, framealpha=0.85)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scenario", help="scenario JSON (uavrelay-scenario/1)")
+    ap.add_argument("plans", nargs="+", help="plan JSON (uavrelay-plan/1), one panel each")
+    ap.add_argument("-o", "--output", required=True, help="PNG to write")
+    ap.add_argument("--labels", help="comma-separated panel labels, e.g. FD,HD (default: from the plans)")
+    ap.add_argument("--dpi", type=int, default=130)
+    args = ap.parse_args()
+
+    scenario = load_json(args.scenario, "scenario")
+    plans = [load_json(p, "plan") for p in args.plans]
+    labels = args.labels.split(",") if args.labels else [default_label(p) for p in plans]
+    if len(labels) != len(plans):
+        sys.exit(f"plot_plan.py: --labels: expected {len(plans)} labels, got {len(labels)}")
+    slots = scenario.get("slots")
+    for path, plan in zip(args.plans, plans):
+        if len(plan.get("trajectory_m", [])) != slots:
+            sys.exit(f"plot_plan.py: {path}: trajectory_m has {len(plan.get('trajectory_m', []))} points, "
+                     f"the scenario has {slots} slots")
+
+    pts = [point(scenario["gateway_m"], "gateway_m"), point(scenario["uav"]["start_m"], "uav.start_m"),
+           point(scenario["uav"]["end_m"], "uav.end_m")]
+    pts += [point(d["position_m"], "position_m") for d in scenario["devices"]]
+    for plan in plans:
+        pts += [point(q, "trajectory_m") for q in plan["trajectory_m"]]
+    limits = square_limits(pts)
+
+    n = len(plans)
+    fig, axes = plt.subplots(1, n, figsize=(6.0 * n, 6.3), squeeze=False)
+    for i, (plan, label) in enumerate(zip(plans, labels)):
+        draw(axes[0][i], scenario, plan, panel_label(i, n, label), limits)
+    fig.suptitle(f"scenario {scenario.get('name', args.scenario)}: K = {len(scenario['devices'])}, "
+                 f"N = {slots}, slot {scenario.get('slot_s')} s", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=args.dpi)
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,161 @@
+// The max-served solver (Algorithms 1 and 2) end to end: monotone SCA (Proposition 1),
+// answers that can be known, and every plan it returns passes the evaluator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/solve.hpp"
+
+namespace {
+
+using namespace uavrelay;
+using uavrelay::testing::default_scenario;
+using uavrelay::testing::make_device;
+
+Settings quiet_settings(Duplex duplex) {
+  Settings s;
+  s.duplex = duplex;
+  return s;
+}
+
+// The certified plan is valid, its claims are true, and the result agrees with the evaluator.
+void expect_certified(const Scenario& scenario, const SolveResult& r) {
+  ASSERT_TRUE(has_certified_plan(r.status)) << to_string(r.status) << ": " << r.message;
+  const Evaluation ev = evaluate(scenario, r.plan);
+  EXPECT_TRUE(ev.valid) << (ev.violations.empty() ? "" : ev.violations.front().message);
+  EXPECT_TRUE(ev.claims_true);
+  EXPECT_EQ(ev.served, r.evaluation.served);
+  int claimed = 0;
+  for (const auto& d : r.plan.devices) claimed += d.served;
+  EXPECT_EQ(claimed, ev.served);
+}
+
+TEST(MaxServed, PenalizedObjectiveNeverDecreasesWithFixedPenalty) {
+  // Proposition 1: with mu fixed, F(Psi^(j+1)) >= F(Psi^(j)). The only slack is the
+  // tightening of lambda to what the returned bits support, of the order of Ipopt's
+  // feasibility tolerance (1e-7), so 1e-6 relative.
+  Scenario s = default_scenario(16);
+  s.end_m = {350, 100};
+  s.devices = {make_device("d1", {450, 250}, 30, 2, 8), make_device("d2", {200, 300}, 25, 3, 9),
+               make_device("d3", {300, 100}, 35, 2, 10)};
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    Settings settings = quiet_settings(d);
+    settings.relaxation_iterations = 0;
+    settings.penalty_initial = settings.penalty_max = 2.0;
+    settings.penalty_growth = 1.0;
+    settings.max_iterations = 10;
+    settings.objective_tolerance = 1e-9;  // do not stop early: test many iterations
+    const SolveResult r = solve(s, settings);
+    expect_certified(s, r);
+    double previous = -1e300;
+    int checked = 0;
+    for (const auto& it : r.history) {
+      if (it.phase != "penalty") continue;
+      EXPECT_GE(it.objective, previous - 1e-6 * std::max(1.0, std::abs(previous))) << "iteration " << it.iteration;
+      previous = it.objective;
+      ++checked;
+    }
+    EXPECT_GE(checked, 2);
+  }
+}
+
+TEST(MaxServed, OneEasyDeviceIsServed) {
+  Scenario s = default_scenario(30);
+  s.devices = {make_device("easy", {450, 150}, 5, 2, 10)};
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const SolveResult r = solve(s, quiet_settings(d));
+    expect_certified(s, r);
+    EXPECT_EQ(r.evaluation.served, 1) << to_string(d);
+    EXPECT_TRUE(r.plan.devices[0].served);
+  }
+}
+
+TEST(MaxServed, DeviceEndingInTheLastSlotIsNeverServedInFullDuplex) {
+  // e_k = N leaves no FD downlink window: it can never be delivered.
+  Scenario s = default_scenario(30);
+  s.devices = {make_device("late", {450, 150}, 2, 2, 30), make_device("easy", {420, 160}, 5, 2, 10)};
+  const SolveResult r = solve(s, quiet_settings(Duplex::FD));
+  expect_certified(s, r);
+  EXPECT_FALSE(r.plan.devices[0].served);
+  EXPECT_TRUE(r.plan.devices[1].served);
+  EXPECT_EQ(r.evaluation.devices[0].downlink_bits, 0.0);
+}
+
+TEST(MaxServed, DeviceWithFarTooMuchDataIsNotServed) {
+  // 1e5 Mbit in 9 slots of 0.5 s would need 22 Gbit/s over a 20 MHz band.
+  Scenario s = default_scenario(30);
+  s.devices = {make_device("huge", {450, 150}, 1e5, 2, 10), make_device("easy", {420, 160}, 5, 2, 10)};
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const SolveResult r = solve(s, quiet_settings(d));
+    expect_certified(s, r);
+    EXPECT_FALSE(r.plan.devices[0].served);
+    EXPECT_TRUE(r.plan.devices[1].served);
+  }
+}
+
+TEST(MaxServed, ZeroCacheServesNobody) {
+  Scenario s = default_scenario(30);
+  s.cache_bits = 0;
+  s.devices = {make_device("a", {450, 150}, 5, 2, 10), make_device("b", {420, 160}, 5, 2, 10)};
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const SolveResult r = solve(s, quiet_settings(d));
+    expect_certified(s, r);
+    EXPECT_EQ(r.evaluation.served, 0);
+    EXPECT_LE(r.evaluation.max_cache_bits, 1e-6);
+  }
+}
+
+TEST(MaxServed, EveryPlanPassesTheEvaluatorOnRandomScenarios) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    GeneratorRequest req;
+    req.preset = "paper-default";
+    req.seed = seed;
+    req.overrides = {{"K", "4"}, {"N", "24"}, {"start_max", "6"}, {"end_min", "9"}, {"end_max", "18"}};
+    const Scenario s = generate_scenario(req);
+    for (Duplex d : {Duplex::FD, Duplex::HD}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " " + to_string(d));
+      const SolveResult r = solve(s, quiet_settings(d));
+      expect_certified(s, r);
+      EXPECT_EQ(r.plan.duplex, d);
+    }
+  }
+}
+
+TEST(MaxServed, FullDuplexServesAtLeastAsManyAsHalfDuplexOverSeeds) {
+  // Paper default (K 20, N 70), seeds 1-3: summed served counts, FD >= HD.
+  int fd = 0, hd = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    GeneratorRequest req;
+    req.preset = "paper-default";
+    req.seed = seed;
+    const Scenario s = generate_scenario(req);
+    const SolveResult rf = solve(s, quiet_settings(Duplex::FD));
+    const SolveResult rh = solve(s, quiet_settings(Duplex::HD));
+    expect_certified(s, rf);
+    expect_certified(s, rh);
+    fd += rf.evaluation.served;
+    hd += rh.evaluation.served;
+  }
+  EXPECT_GE(fd, hd);
+}
+
+TEST(MaxServed, BadSettingsAreRejectedWithTheFieldName) {
+  Settings s;
+  s.max_iterations = 0;
+  s.penalty_growth = 0.5;
+  const auto bad = s.validate();
+  ASSERT_EQ(bad.size(), 2u);
+  EXPECT_NE(bad[0].find("max_iterations"), std::string::npos);
+  EXPECT_NE(bad[1].find("penalty_growth"), std::string::npos);
+  Scenario sc = default_scenario(30);
+  sc.devices = {make_device("a", {450, 150}, 5, 2, 10)};
+  EXPECT_EQ(solve(sc, s).status, SolveStatus::InvalidSettings);
+  EXPECT_THROW(apply_setting(s, "no_such_setting", "1"), InputError);
+  EXPECT_THROW(apply_setting(s, "max_iterations", "ten"), InputError);
+  apply_setting(s, "max_iterations", "12");
+  EXPECT_EQ(s.max_iterations, 12);
+}
+
+}  // namespace
