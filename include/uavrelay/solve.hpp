@@ -59,6 +59,9 @@ struct Settings {
   double served_margin = 1e-5;
   // SCA iterations of the max-min subproblem that certifies one candidate set, at most.
   int certify_iterations = 25;
+  // After certifying the devices the relaxation served (lambda ~ 1), try to add this many of
+  // those it left fractional (lambda >= 0.5), best first, one certification each.
+  int certify_add_attempts = 3;
 
   // ---- Formulation variants (each measured against the reference) ----
   // Scale the difference-of-convex split of a * Phi in (36) so that both factors weigh the

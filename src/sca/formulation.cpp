@@ -192,6 +192,17 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
       if (spec_.active[k]) lambda_[k] = add_variable(0.0, 1.0, point.lambda[k]);
   }
 
+  // Throughput objectives count u_k <= min(Y_k, S_k) (MODEL.md: a device has S_k bits).
+  useful_.assign(K, -1);
+  const bool counts_throughput = spec_.goal == Goal::ThroughputPenalized ||
+                                 (spec_.goal == Goal::MinRatio && spec_.throughput_weight > 0);
+  for (int k = 0; k < K && counts_throughput; ++k) {
+    if (!spec_.active[k]) continue;
+    double delivered = 0;
+    for (int n = 0; n < N; ++n) delivered += p.slot_s * point.r2[k][n];
+    useful_[k] = add_variable(0.0, p.data_mbit[k], std::min(delivered, p.data_mbit[k]));
+  }
+
   hold_.assign(N, -1);
   if (spec_.running_sum_cache) {
     // Start value: the modeled cache held at the point (its own running sum).
@@ -230,17 +241,12 @@ void ConvexSubproblem::build_objective() {
         objective_gradient_[lambda_[k]] -= 1.0;
         add_penalty(k, 1.0);
         break;
-      case Goal::ThroughputPenalized:  // (P2a:a): delivered bits, Y_k <= X_k <= S_k (1+cap)
-        for (int n = 0; n < p.num_slots; ++n)
-          if (downlink_[k][n].r >= 0)
-            objective_gradient_[downlink_[k][n].r] -= p.slot_s / spec_.throughput_scale;
+      case Goal::ThroughputPenalized:  // (P2a:a): delivered bits, each device at most S_k
+        objective_gradient_[useful_[k]] -= 1.0 / spec_.throughput_scale;
         add_penalty(k, 1.0);
         break;
       case Goal::MinRatio:
-        if (spec_.throughput_weight > 0)
-          for (int n = 0; n < p.num_slots; ++n)
-            if (downlink_[k][n].r >= 0)
-              objective_gradient_[downlink_[k][n].r] -= spec_.throughput_weight * p.slot_s / spec_.throughput_scale;
+        if (useful_[k] >= 0) objective_gradient_[useful_[k]] -= spec_.throughput_weight / spec_.throughput_scale;
         break;
     }
   }
@@ -444,7 +450,9 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
       end_row(1.0 - 1e-6, "speed");
     }
   }
-  // Per device: X_k = delta sum r1 <= S_k (1+cap); Y_k = delta sum r2 <= X_k; served (P13:e).
+  // Per device: Y_k = delta sum r2 <= X_k = delta sum r1 (deliver no more than collected);
+  // u_k <= Y_k; served (P13:e). Collecting more than S_k is allowed but useless: it costs
+  // cache in the model and earns nothing.
   const double d = p.slot_s;
   for (int k = 0; k < K; ++k) {
     if (!spec_.active[k]) continue;
@@ -453,15 +461,18 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
       if (uplink_[k][n].r >= 0) collected += d * x[uplink_[k][n].r];
       if (downlink_[k][n].r >= 0) delivered += d * x[downlink_[k][n].r];
     }
-    sink.value(row, collected);
-    for (int n = 0; n < N; ++n) if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, d);
-    end_row(p.data_mbit[k] * (1.0 + spec_.collect_cap_margin), "collect-cap");
     sink.value(row, delivered - collected);
     for (int n = 0; n < N; ++n) {
       if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, -d);
       if (downlink_[k][n].r >= 0) sink.jacobian(row, downlink_[k][n].r, d);
     }
     end_row(0, "deliver-le-collect");
+    if (useful_[k] >= 0) {
+      sink.value(row, x[useful_[k]] - delivered);
+      sink.jacobian(row, useful_[k], 1.0);
+      for (int n = 0; n < N; ++n) if (downlink_[k][n].r >= 0) sink.jacobian(row, downlink_[k][n].r, -d);
+      end_row(0, "useful-bits");
+    }
     // (P13:e): lambda_k S_k (1 + margin) <= Y_k (X_k >= Y_k then holds too).
     if (spec_.goal != Goal::MinRatio || spec_.ratio_set[k]) {
       const double need = p.data_mbit[k] * (1.0 + spec_.served_margin);

@@ -82,7 +82,6 @@ struct SubproblemSpec {
   bool balanced_product_split = true;
   bool running_sum_cache = true;
   double served_margin = 1e-5;
-  double collect_cap_margin = 1e-4;  // X_k <= S_k (1 + this)
   double min_served = 0;            // ThroughputPenalized: sum lambda >= this
   double throughput_scale = 1;      // objective divides delivered Mbit by this
   std::vector<bool> ratio_set;      // MinRatio: devices that must be served
@@ -148,6 +147,7 @@ class ConvexSubproblem {
   std::vector<std::vector<UplinkExpansion>> uplink_expansion_;
   std::vector<std::vector<DownlinkExpansion>> downlink_expansion_;
   std::vector<int> lambda_;
+  std::vector<int> useful_;  // u_k = min(Y_k, S_k): the delivered bits the throughput counts
   int ratio_ = -1;
   std::vector<double> lambda0_;
 };

@@ -63,6 +63,7 @@ std::vector<std::string> Settings::validate() const {
   need(std::isfinite(served_margin) && served_margin >= 1e-6 && served_margin <= 0.1, "served_margin",
        "must be in [1e-6, 0.1] (above the evaluator's tolerance)", served_margin);
   need(certify_iterations >= 1, "certify_iterations", "must be >= 1", certify_iterations);
+  need(certify_add_attempts >= 0, "certify_add_attempts", "must be >= 0", certify_add_attempts);
   need(std::isfinite(ipopt_tolerance) && ipopt_tolerance > 0 && ipopt_tolerance < 1e-3, "ipopt_tolerance",
        "must be in (0, 1e-3)", ipopt_tolerance);
   need(ipopt_max_iterations >= 1, "ipopt_max_iterations", "must be >= 1", ipopt_max_iterations);
@@ -123,6 +124,7 @@ const std::map<std::string, Setter>& setters() {
       {"binary_tolerance", [](Settings& s, const std::string& v) { s.binary_tolerance = parse_double("binary_tolerance", v); }},
       {"served_margin", [](Settings& s, const std::string& v) { s.served_margin = parse_double("served_margin", v); }},
       {"certify_iterations", [](Settings& s, const std::string& v) { s.certify_iterations = parse_int("certify_iterations", v); }},
+      {"certify_add_attempts", [](Settings& s, const std::string& v) { s.certify_add_attempts = parse_int("certify_add_attempts", v); }},
       {"balanced_product_split", [](Settings& s, const std::string& v) { s.balanced_product_split = parse_bool("balanced_product_split", v); }},
       {"running_sum_cache", [](Settings& s, const std::string& v) { s.running_sum_cache = parse_bool("running_sum_cache", v); }},
       {"warm_start", [](Settings& s, const std::string& v) { s.warm_start = parse_bool("warm_start", v); }},

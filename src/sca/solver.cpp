@@ -60,7 +60,6 @@ class Engine {
     spec.balanced_product_split = settings_.balanced_product_split;
     spec.running_sum_cache = settings_.running_sum_cache;
     spec.served_margin = settings_.served_margin;
-    spec.collect_cap_margin = 10 * settings_.served_margin;
     double total = 0;
     for (double s : problem_.data_mbit) total += s;
     spec.throughput_scale = std::max(1e-9, total / std::max(1, problem_.num_devices));
@@ -117,7 +116,7 @@ class Engine {
 
   // Brings a subproblem's solution back onto a point where every approximation is exact:
   // bounds and budgets clipped, rates no larger than the true a * Phi, bits consistent
-  // (Y <= X <= S (1+cap)), lambda and the ratio no larger than the bits support.
+  // (Y <= X), lambda and the ratio no larger than the bits support.
   Iterate tighten(Iterate x, const SubproblemSpec& spec) const {
     const ScaledProblem& p = problem_;
     const int K = p.num_devices, N = p.num_slots;
@@ -154,11 +153,6 @@ class Engine {
         collected += p.slot_s * x.r1[k][n];
         delivered += p.slot_s * x.r2[k][n];
       }
-      const double cap = p.data_mbit[k] * (1.0 + spec.collect_cap_margin);
-      if (collected > cap) {
-        for (int n = 0; n < N; ++n) x.r1[k][n] *= cap / collected;
-        collected = cap;
-      }
       if (delivered > collected) {
         for (int n = 0; n < N; ++n) x.r2[k][n] *= collected / std::max(delivered, 1e-300);
         delivered = collected;
@@ -173,9 +167,11 @@ class Engine {
   }
 
   // The true objective of a goal at a point (no approximation), and sum_k Y_k.
+  // Modeled delivered bits, each device counting at most S_k.
   double delivered_mbit(const Iterate& x) const {
     double total = 0;
-    for (int k = 0; k < problem_.num_devices; ++k) total += problem_.slot_s * sum_slots(x.r2[k]);
+    for (int k = 0; k < problem_.num_devices; ++k)
+      total += std::min(problem_.data_mbit[k], problem_.slot_s * sum_slots(x.r2[k]));
     return total;
   }
   double phase_objective(const SubproblemSpec& spec, const Iterate& x) const {
@@ -332,83 +328,136 @@ struct Certified {
   std::string message;
 };
 
-// Certification: fix the served set, re-solve (max-min of delivered/needed over the set, and
-// in max-throughput the delivered bits of everybody) until every device of the set gets
-// S_k (1 + margin); drop the weakest and try again when it cannot.
-Certified certify(Engine& engine, const Iterate& start, std::vector<bool> set, bool throughput,
-                  std::ostringstream& notes) {
+// One certification attempt: fix the served set, re-solve (max-min of delivered/needed over
+// the set, and in max-throughput also the delivered bits of everybody) until every device of
+// the set gets S_k (1 + margin), then extract the plan and have the evaluator check it.
+// `x` returns the last point reached (for choosing whom to drop).
+Certified certify_once(Engine& engine, const Iterate& start, const std::vector<bool>& set, bool throughput,
+                       Iterate& x) {
   const ScaledProblem& p = engine.problem();
   const int K = p.num_devices;
   const Settings& settings = engine.settings();
   const bool partial = throughput && settings.method != Method::FixedResources;
+  const int wanted = static_cast<int>(std::count(set.begin(), set.end(), true));
+  const std::vector<bool> active = partial ? engine.servable() : set;
+  SubproblemSpec spec = engine.base_spec(active);
+  spec.goal = Goal::MinRatio;
+  spec.ratio_set = set;
+  if (throughput) {
+    double total = 0;
+    for (double s : p.data_mbit) total += s;
+    spec.throughput_weight = 1.0;
+    spec.ratio_weight = 10.0 * total / spec.throughput_scale;  // serving the set comes first
+  }
+  x = start;
+  x.ratio = 1.0;
+  x = engine.tighten(x, spec);
+  if (wanted > 0) {
+    PrimalDual warm;
+    double previous = -std::numeric_limits<double>::infinity();
+    for (int it = 0; it < settings.certify_iterations && !engine.out_of_time(); ++it) {
+      if (x.ratio >= kRatioReached && !throughput) break;
+      const double ratio_before = x.ratio;
+      Engine::Step step = engine.iterate(spec, x, "certify", &warm);
+      if (!step.ok) break;
+      x = step.next;
+      const double objective = engine.phase_objective(spec, x);
+      const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
+      previous = objective;
+      if (throughput && x.ratio >= kRatioReached && change < settings.objective_tolerance) break;
+      // Give up when even the last iteration's gain, kept up to the iteration budget, would
+      // not reach the target: SCA gains only shrink.
+      const double gain = x.ratio - ratio_before;
+      const int left = settings.certify_iterations - it - 1;
+      if (x.ratio < kRatioReached && x.ratio + gain * left < kRatioReached) break;
+    }
+  }
   Certified out;
+  if (x.ratio < kRatioReached && wanted > 0) return out;
+  const std::vector<bool> keep = partial ? engine.servable() : set;
+  Plan plan = engine.extract_plan(x, keep, set);
+  Evaluation ev = evaluate(engine.scenario(), plan);
+  // Claims follow the evaluation (a partially served device may happen to be served too).
+  bool set_served = true;
+  for (int k = 0; k < K; ++k) {
+    set_served = set_served && (!set[k] || ev.devices[k].served);
+    plan.devices[k].served = ev.devices[k].served;
+  }
+  ev = evaluate(engine.scenario(), plan);
+  if (!ev.valid || !set_served) {
+    out.message = ev.violations.empty() ? "a device of the set is not served" : ev.violations.front().message;
+    return out;
+  }
+  out.ok = true;
+  out.plan = std::move(plan);
+  out.evaluation = std::move(ev);
+  out.point = x;
+  return out;
+}
+
+// Certification of a rounded SCA point: the devices whose lambda is (nearly) 1 first,
+// dropping the weakest until the evaluator passes the plan; then, one at a time in order of
+// lambda, the devices the relaxation left fractional, each kept only if it can be certified.
+Certified certify(Engine& engine, const Iterate& point, bool throughput, std::ostringstream& notes,
+                  const std::vector<bool>* forced_set = nullptr) {
+  const ScaledProblem& p = engine.problem();
+  const int K = p.num_devices;
+  const Settings& settings = engine.settings();
+  const std::vector<bool>& servable = engine.servable();
+  std::vector<bool> set(K, false);
+  std::vector<int> maybe;
+  for (int k = 0; k < K; ++k) {
+    if (forced_set != nullptr) {
+      set[k] = (*forced_set)[k];
+    } else if (servable[k] && point.lambda[k] >= 1.0 - 10 * settings.binary_tolerance) {
+      set[k] = true;
+    } else if (servable[k] && point.lambda[k] >= 0.5) {
+      maybe.push_back(k);
+    }
+  }
+  std::sort(maybe.begin(), maybe.end(), [&](int a, int b) { return point.lambda[a] > point.lambda[b]; });
+
+  Certified best;
+  Iterate reached;
   while (true) {
-    const int wanted = static_cast<int>(std::count(set.begin(), set.end(), true));
-    std::vector<bool> active = partial ? engine.servable() : set;
-    SubproblemSpec spec = engine.base_spec(active);
-    spec.goal = Goal::MinRatio;
-    spec.ratio_set = set;
-    if (throughput) {
-      double total = 0;
-      for (double s : p.data_mbit) total += s;
-      spec.throughput_weight = 1.0;
-      spec.ratio_weight = 10.0 * total / spec.throughput_scale;  // serving the set comes first
-    }
-    Iterate x = start;
-    x.ratio = 1.0;
-    x = engine.tighten(x, spec);
-    if (wanted > 0) {
-      PrimalDual warm;
-      double previous = -std::numeric_limits<double>::infinity();
-      for (int it = 0; it < settings.certify_iterations && !engine.out_of_time(); ++it) {
-        if (x.ratio >= kRatioReached && !throughput) break;
-        Engine::Step step = engine.iterate(spec, x, "certify", &warm);
-        if (!step.ok) break;
-        x = step.next;
-        const double objective = engine.phase_objective(spec, x);
-        const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
-        previous = objective;
-        if (throughput && x.ratio >= kRatioReached && change < settings.objective_tolerance) break;
-        if (!throughput && change < 1e-7) break;  // stalled below the target
-      }
-    }
-    if (x.ratio >= kRatioReached || wanted == 0) {
-      std::vector<bool> keep = partial ? engine.servable() : set;
-      Plan plan = engine.extract_plan(x, keep, set);
-      Evaluation ev = evaluate(engine.scenario(), plan);
-      // Claims follow the evaluation (a partial device may happen to be served too).
-      bool set_served = true;
-      for (int k = 0; k < K; ++k) {
-        set_served = set_served && (!set[k] || ev.devices[k].served);
-        plan.devices[k].served = ev.devices[k].served;
-      }
-      ev = evaluate(engine.scenario(), plan);
-      if (ev.valid && set_served) {
-        out.ok = true;
-        out.plan = std::move(plan);
-        out.evaluation = std::move(ev);
-        out.point = x;
-        return out;
-      }
-      notes << "certification: evaluator rejected the plan for a set of " << wanted
-            << " (" << (ev.violations.empty() ? "served set short" : ev.violations.front().message) << "); ";
-    }
-    if (wanted == 0) {
-      out.message = "no plan passed the evaluator, even with no device served";
-      return out;
+    best = certify_once(engine, point, set, throughput, reached);
+    if (best.ok) break;
+    if (std::count(set.begin(), set.end(), true) == 0) {
+      best.message = "no plan passed the evaluator, even with no device served: " + best.message;
+      return best;
     }
     // Drop the weakest device of the set: the smallest share of its data delivered.
     int weakest = -1;
     double weakest_share = std::numeric_limits<double>::infinity();
     for (int k = 0; k < K; ++k) {
       if (!set[k]) continue;
-      const double share = p.slot_s * sum_slots(x.r2[k]) / p.data_mbit[k];
+      const double share = p.slot_s * sum_slots(reached.r2[k]) / p.data_mbit[k];
       if (share < weakest_share) { weakest_share = share; weakest = k; }
     }
     set[weakest] = false;
     notes << "dropped " << engine.scenario().devices[weakest].id << " (" << std::round(weakest_share * 1000) / 10
-          << "% of its data); ";
+          << "% delivered); ";
   }
+  int attempts = 0;
+  for (int k : maybe) {
+    if (attempts++ >= settings.certify_add_attempts || engine.out_of_time()) break;
+    // Start from the certified point, with device k's resources from the relaxed point.
+    Iterate start = best.point;
+    start.a1[k] = point.a1[k];
+    start.a2[k] = point.a2[k];
+    start.p2[k] = point.p2[k];
+    start.r1[k] = point.r1[k];
+    start.r2[k] = point.r2[k];
+    std::vector<bool> bigger = set;
+    bigger[k] = true;
+    Certified more = certify_once(engine, start, bigger, throughput, reached);
+    if (more.ok) {
+      set = bigger;
+      best = std::move(more);
+      notes << "added " << engine.scenario().devices[k].id << "; ";
+    }
+  }
+  return best;
 }
 
 struct PhaseResult {
@@ -465,6 +514,18 @@ PhaseResult max_served_loop(Engine& engine) {
       }
       continue;
     }
+    // Stationary at the final penalty but not binary: the penalty cannot make these devices
+    // binary here (their bits are capped by the rest of the plan); certification rounds them.
+    const bool schedule_done = mu >= settings.penalty_max || settings.penalty_growth == 1.0;
+    if (schedule_done && change < settings.objective_tolerance) {
+      int fractional = 0;
+      for (std::size_t k = 0; k < point.lambda.size(); ++k)
+        if (active[k] && std::min(point.lambda[k], 1.0 - point.lambda[k]) >= settings.binary_tolerance) ++fractional;
+      result.status = SolveStatus::Converged;
+      result.message = "converged after " + std::to_string(it) + " SCA iterations (" + std::to_string(fractional) +
+                       " lambda fractional)";
+      break;
+    }
     mu = std::min(settings.penalty_max, mu * settings.penalty_growth);
   }
   if (result.message.empty()) result.message = "iteration limit (" + std::to_string(settings.max_iterations) + ") reached";
@@ -489,7 +550,9 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
     SubproblemSpec spec = engine.base_spec(active);
     spec.goal = Goal::ThroughputPenalized;
     spec.mu = settings.penalty_initial;
-    spec.min_served = min_served;
+    // Sum lambda >= N - 1/2: with lambda <= 1, "= N" would leave (P3:b) no interior when N
+    // equals the number of servable devices; certification then requires the exact set.
+    spec.min_served = std::max(0.0, min_served - 0.5);
     if (it == 1) point = engine.tighten(point, spec);
     Engine::Step step = engine.iterate(spec, point, "throughput", &warm);
     if (!step.ok) {
@@ -562,7 +625,7 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     phase.message = "started from the given plan";
   } else {
     phase = max_served_loop(engine);
-    served = certify(engine, phase.point, rounded_set(phase.point, engine.servable()), false, notes);
+    served = certify(engine, phase.point, false, notes);
     if (!served.ok) {
       result.status = SolveStatus::CertificationFailed;
       result.message = served.message + "; " + notes.str();
@@ -603,6 +666,18 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     required = found;
   }
   result.min_served = required;
+  double all_data_bits = 0;
+  for (const Device& d : scenario.devices) all_data_bits += d.data_bits;
+  if (served.evaluation.total_throughput_bits >= all_data_bits * (1.0 - 1e-9)) {
+    // Every bit of every device already arrives: no plan can deliver more.
+    result.status = phase.status;
+    result.message = phase.message + "; the max-served start already delivers all data of every device";
+    result.plan = std::move(served.plan);
+    result.plan.objective = Objective::MaxThroughput;
+    result.evaluation = evaluate(scenario, result.plan);
+    finish(result, engine, engine.elapsed());
+    return result;
+  }
   PhaseResult throughput = max_throughput_loop(engine, served.point, required);
   std::vector<bool> set = rounded_set(throughput.point, engine.servable());
   if (std::count(set.begin(), set.end(), true) < required) {
@@ -610,7 +685,7 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     for (int k = 0; k < scenario.num_devices(); ++k) set[k] = served.evaluation.devices[k].served;
     notes << "throughput phase rounded to fewer than " << required << " served: kept the start's set; ";
   }
-  Certified best = certify(engine, throughput.point, set, true, notes);
+  Certified best = certify(engine, throughput.point, true, notes, &set);
   if (!best.ok || best.evaluation.served < required ||
       best.evaluation.total_throughput_bits < served.evaluation.total_throughput_bits) {
     notes << "the throughput plan was not better than its max-served start: kept the start; ";

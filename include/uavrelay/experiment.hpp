@@ -1,0 +1,183 @@
+// Experiments: the paper's figures as sweeps (docs/EXPERIMENTS.md).
+//
+// An experiment file ("uavrelay-experiment/1") names a generator preset, an x-axis parameter
+// and its values, the curves (generator and/or solver settings per curve), the methods, the
+// duplex modes, the objective, the seeds and the solver settings. Every (x value, curve,
+// method, duplex, seed) is one run: generate the scenario, solve, evaluate. A run is kept in
+// DIR/runs/<run id>/ (scenario.json, plan.json when certified, result.json = its result row),
+// and DIR/results.csv is the table of every finished run.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "uavrelay/plan.hpp"
+#include "uavrelay/scenario.hpp"
+#include "uavrelay/solve.hpp"
+
+namespace uavrelay {
+
+using KeyValues = std::vector<std::pair<std::string, std::string>>;
+
+struct ExperimentCurve {
+  std::string name;       // used in run ids and the CSV ("" = the single default curve)
+  std::string label;      // legend text (default: name)
+  KeyValues set;          // generator overrides (uavrelay generate --set)
+  KeyValues solver_set;   // solver settings (uavrelay solve --set)
+};
+
+struct Experiment {
+  std::string figure;       // "fig4": the CSV's figure column
+  std::string title;
+  std::string preset;       // generator preset
+  KeyValues set;            // generator overrides for every run (before curve and x)
+  // The x axis: a generator key and its values; x_param empty = no x axis (one point).
+  std::string x_param;
+  std::vector<double> x_values;
+  std::vector<std::string> x_texts;  // the values as passed to the generator ("5000000")
+  std::vector<ExperimentCurve> curves;  // at least one
+  std::vector<Method> methods;          // at least one
+  std::vector<Duplex> duplexes;         // at least one
+  Objective objective = Objective::MaxServed;
+  std::vector<std::uint64_t> seeds;     // run seeds (1..N by default)
+  // Solver settings for every run.
+  double time_limit_s = 0;   // Settings::time_limit_s (the solver stops itself)
+  double kill_after_s = 0;   // hard wall-clock limit per run: the worker is killed (0 = none)
+  KeyValues solver_set;      // apply_setting() pairs, before the curve's
+  std::string plot_json;     // the "plot" object, compact JSON ("{}" when absent)
+  std::string source_text;   // the file's text, as read
+};
+
+// Parses an experiment file. Throws InputError with every problem, each naming its field
+// ("curves[1].set.end_min: expected a number or a string, got an array of 2").
+Experiment experiment_from_json_text(const std::string& text, const std::string& source = "");
+Experiment read_experiment(const std::string& path);
+// The experiment's content as canonical JSON (same content = same text; ignores formatting).
+std::string experiment_canonical_json(const Experiment& experiment);
+// Replaces the seed list by 1..count.
+void set_seed_count(Experiment& experiment, int count);
+
+// One run of an experiment.
+struct RunSpec {
+  std::size_t index = 0;  // position in enumerate_runs() order
+  std::size_t x_index = 0, curve_index = 0, method_index = 0, duplex_index = 0;
+  std::string x;          // x value text ("" without an x axis)
+  std::string curve;      // curve name
+  Method method = Method::SCA;
+  Duplex duplex = Duplex::FD;
+  std::uint64_t seed = 1;
+  std::string id;         // "x=500_curve=r0.5_method=sca_duplex=fd_seed=3", sanitized
+};
+
+// "FD", "BFD1", "BFD2", "HD", "BHD1", "BHD2" (paper names); other methods "<method>-<duplex>".
+std::string method_label(Method method, Duplex duplex);
+// Keeps [A-Za-z0-9.+=-], replaces every other character by '-'.
+std::string sanitize_id_part(const std::string& text);
+// The run id of one (x, curve, method, duplex, seed); parts with an empty x or curve are left out.
+std::string make_run_id(const std::string& x, const std::string& curve, Method method, Duplex duplex,
+                        std::uint64_t seed);
+
+// Every run, in the order x, curve, method, duplex, seed (the last varies fastest).
+std::vector<RunSpec> enumerate_runs(const Experiment& experiment);
+// Shard `index` of `count` (1-based): runs whose index % count == index - 1.
+std::vector<RunSpec> select_shard(const std::vector<RunSpec>& runs, int index, int count);
+// Parses "I/N" (1 <= I <= N); throws InputError naming --shard.
+std::pair<int, int> parse_shard(const std::string& text);
+
+// The generator request and solver settings of one run.
+GeneratorRequest run_generator_request(const Experiment& experiment, const RunSpec& run);
+Settings run_settings(const Experiment& experiment, const RunSpec& run);
+// Generates the scenario of every (x, curve) pair for the first seed and builds every run's
+// settings: every problem, each naming the experiment field (empty = ready to sweep).
+std::vector<InputProblem> check_experiment(const Experiment& experiment);
+
+// ---- Results ----
+
+// One finished run: a row of results.csv, and the content of runs/<id>/result.json.
+struct ResultRow {
+  std::string figure, run_id, x_param, x, curve, label, method, duplex, objective;
+  std::uint64_t seed = 0;
+  int devices = 0;                 // K
+  bool certified = false;          // a certified plan exists (plan.json written)
+  // The evaluator's numbers for the certified plan; unset without one.
+  std::optional<int> served;
+  std::optional<double> served_throughput_mbit, total_throughput_mbit;
+  int min_served = 0;              // max-throughput: the served count required
+  std::string status;              // solver status, or "crashed", "killed-timeout", "error"
+  int sca_iterations = 0, ipopt_iterations = 0;
+  double solve_s = 0;              // the solver's time
+  double wall_s = 0;               // the run's time (generate + solve + evaluate + files)
+  std::string message;             // result.json only (not in the CSV)
+
+  std::optional<double> served_percent() const;  // served / K * 100
+  // Statuses that say the worker did not finish normally (worth a --retry-failed).
+  bool is_failure() const;
+};
+
+const std::vector<std::string>& result_columns();
+std::string results_csv_header();
+std::string result_csv_line(const ResultRow& row);   // no newline
+std::string results_to_csv(const std::vector<ResultRow>& rows);
+// Reads a CSV written by results_to_csv (columns by name, any order; extra columns ignored).
+std::vector<ResultRow> results_from_csv(const std::string& text, const std::string& source = "");
+std::string result_to_json_text(const ResultRow& row);
+ResultRow result_from_json_text(const std::string& text, const std::string& source = "");
+
+// Reads every DIR/runs/*/result.json (unreadable ones are skipped and named in `skipped`).
+std::vector<ResultRow> scan_results(const std::string& dir, std::vector<std::string>* skipped = nullptr);
+// Sorts rows in the experiment's run order (rows of unknown ids last, by id).
+void sort_results(const Experiment& experiment, std::vector<ResultRow>& rows);
+
+// ---- Files ----
+
+// Writes `text` to `path` through a temporary file in the same directory and a rename, so that
+// a reader (or a restart after a kill) sees the old file or the whole new one, never half.
+void write_file_atomic(const std::string& path, const std::string& text, bool sync = false);
+
+// ---- Running ----
+
+// Runs one run in this process: generate, write run_dir/scenario.json, solve, write
+// run_dir/plan.json (certified plans only), evaluate, write run_dir/result.json (last).
+// Solver failures become a row with their status; only unexpected exceptions escape.
+ResultRow execute_run(const Experiment& experiment, const RunSpec& run, const std::string& run_dir);
+
+struct SweepOptions {
+  std::string experiment_path;
+  std::string dir;
+  std::optional<int> seeds;    // --seeds N: seeds 1..N instead of the file's
+  int jobs = 1;                // worker processes
+  std::optional<std::size_t> limit;  // only the first N runs (of this shard)
+  int shard_index = 1, shard_count = 1;
+  bool retry_failed = false;   // redo runs whose status is crashed / killed-timeout / error
+  bool dry_run = false;        // check and count, run nothing
+  double progress_interval_s = 0;  // 0: a progress line after every run
+};
+
+struct SweepSummary {
+  std::size_t selected = 0, already_done = 0, ran = 0, failed = 0;
+  bool interrupted = false;
+};
+
+// The sweep driver: checks the experiment, prepares DIR (experiment.json; a DIR holding
+// another experiment is refused), keeps finished runs, forks `jobs` worker processes (one
+// per run; Ipopt's MUMPS is not thread-safe), appends each finished run's row to
+// DIR/results.csv and, at the end, rewrites results.csv in run order. SIGINT/SIGTERM stop it
+// cleanly: running workers are killed and their runs are redone next time. Progress on `log`.
+SweepSummary run_sweep(const SweepOptions& options, std::ostream& log);
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string output;
+  bool copy_runs = true;  // hard-link (or copy) every run directory into OUTPUT/runs
+};
+struct MergeSummary {
+  std::size_t rows = 0, duplicates = 0, expected = 0, missing = 0;
+};
+// Joins sweep directories (e.g. the shards of a job array) of one experiment into `output`.
+MergeSummary merge_sweeps(const MergeOptions& options, std::ostream& log);
+
+}  // namespace uavrelay

@@ -1,0 +1,164 @@
+#!/usr/bin/env bash
+# `make bench`: the Google Benchmark programs (evaluator, simulator), then a solve-time table.
+#
+#   bash scripts/bench.sh BUILD_DIR          e.g.  bash scripts/bench.sh build
+#
+# Solve-time table: for each size (K, N), duplex, method and objective, solve R random
+# paper-default scenarios (seeds 1..R) with `uavrelay solve --quiet --log` and report the
+# MEDIAN over seeds of the solve time, SCA iterations and Ipopt iterations (read from the solve
+# summary), the mean served count and how many runs converged. The table is printed and written
+# to BUILD_DIR/bench/solve-table.md; every run's scenario, plan, log and summary are kept in
+# BUILD_DIR/bench/solve-runs/.
+#
+# Environment (defaults in brackets):
+#   BENCH_SEEDS       R, seeds per row                                  [3]
+#   BENCH_SIZES       sizes as KxN                                      [10x40 20x70 40x100 60x160]
+#   BENCH_DUPLEX      duplex modes                                      [fd hd]
+#   BENCH_METHODS     any of: sca fixed-trajectory fixed-resources      [sca]
+#   BENCH_OBJECTIVES  any of: max-served max-throughput                 [max-served]
+#   BENCH_MICRO       0 skips the Google Benchmark programs             [1]
+#   PYTHON            python3 for the medians (stdlib only)             [/usr/bin/python3]
+#
+# The windows of paper-default (s_k in [2, 15], e_k in [25, 50] for N = 70) are scaled to N:
+# start_max = round(15 N / 70), end_min = round(25 N / 70), end_max = round(50 N / 70).
+# Exit status: non-zero when a benchmark program fails or any solve fails (the table is still
+# written, with the failures counted).
+set -euo pipefail
+
+build=${1:-build}
+cli=$build/uavrelay
+benchdir=$build/bench
+runs=$benchdir/solve-runs
+seeds=${BENCH_SEEDS:-3}
+sizes=${BENCH_SIZES:-10x40 20x70 40x100 60x160}
+duplexes=${BENCH_DUPLEX:-fd hd}
+methods=${BENCH_METHODS:-sca}
+objectives=${BENCH_OBJECTIVES:-max-served}
+micro=${BENCH_MICRO:-1}
+python=${PYTHON:-/usr/bin/python3}
+command -v "$python" > /dev/null 2>&1 || python=python3
+
+fail() { printf 'bench.sh: error: %s\n' "$*" >&2; exit 1; }
+[ -x "$cli" ] || fail "$cli: not an executable (build first: make build)"
+case $seeds in '' | *[!0-9]* | 0) fail "BENCH_SEEDS: expected a whole number >= 1, got \"$seeds\"" ;; esac
+for size in $sizes; do
+  case $size in [0-9]*x[0-9]*) ;; *) fail "BENCH_SIZES: expected KxN, got \"$size\"" ;; esac
+done
+mkdir -p "$runs"
+status=0
+
+# ---- Google Benchmark programs ----
+if [ "$micro" != 0 ]; then
+  for prog in bench_evaluate bench_simulate; do
+    exe=$benchdir/$prog
+    if [ ! -x "$exe" ]; then
+      printf '==> %s: not built (Google Benchmark not found at configure time?), skipped\n' "$exe" >&2
+      continue
+    fi
+    printf '==> %s\n' "$exe" >&2
+    if ! "$exe" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+        --benchmark_out="$benchdir/$prog.json" --benchmark_out_format=json; then
+      printf 'bench.sh: %s failed\n' "$exe" >&2
+      status=1
+    fi
+  done
+fi
+
+# ---- Solve-time table ----
+count_words() { set -- $1; echo $#; }
+total=$(( $(count_words "$sizes") * $(count_words "$duplexes") * $(count_words "$methods") *
+          $(count_words "$objectives") * seeds ))
+results=$benchdir/solve-runs.tsv
+printf 'K\tN\tduplex\tmethod\tobjective\tseed\texit\tstatus\tserved\tK_total\tseconds\tsca\tipopt\n' > "$results"
+printf '==> solve-time table: %d solves (%s seed(s) per row)\n' "$total" "$seeds" >&2
+
+# The value after the label of one summary line, e.g. `field "$out" served` -> "3 / 3".
+field() { printf '%s\n' "$1" | awk -v key="$2" '
+  { label = substr($0, 1, 22); sub(/ +$/, "", label) }
+  label == key && !done { v = substr($0, 23); sub(/^ +/, "", v); print v; done = 1 }'; }
+
+i=0
+bench_start=$(date +%s)
+for size in $sizes; do
+  k=${size%x*}
+  n=${size#*x}
+  start_max=$(( (15 * n + 35) / 70 ))
+  end_min=$(( (25 * n + 35) / 70 ))
+  end_max=$(( (50 * n + 35) / 70 ))
+  for seed in $(seq 1 "$seeds"); do
+    scenario=$runs/K${k}-N${n}-seed${seed}.scenario.json
+    "$cli" generate --preset paper-default --seed "$seed" --set K="$k" --set N="$n" \
+      --set start_max="$start_max" --set end_min="$end_min" --set end_max="$end_max" \
+      --set name="bench-K${k}-N${n}-seed${seed}" -o "$scenario" || fail "generate K=$k N=$n seed $seed failed"
+    for objective in $objectives; do
+      for method in $methods; do
+        for duplex in $duplexes; do
+          i=$((i + 1))
+          tag=K${k}-N${n}-${duplex}-${method}-${objective}-seed${seed}
+          t0=$(date +%s.%N)
+          set +e
+          out=$("$cli" solve "$scenario" --quiet --duplex "$duplex" --method "$method" --objective "$objective" \
+                  -o "$runs/$tag.plan.json" --log "$runs/$tag.iterations.csv" 2> "$runs/$tag.stderr.txt")
+          code=$?
+          set -e
+          t1=$(date +%s.%N)
+          printf '%s\n' "$out" > "$runs/$tag.summary.txt"
+          st=$(field "$out" status); st=${st:-none}
+          served=$(field "$out" served)                  # "a / b"
+          served_a=${served%% /*}; served_b=${served##*/ }
+          iters=$(field "$out" iterations)               # "N SCA, M Ipopt"
+          sca=$(printf '%s\n' "$iters" | awk '{ print $1 }')
+          ipopt=$(printf '%s\n' "$iters" | awk '{ print $3 }')
+          secs=$(field "$out" time); secs=${secs%% s}    # "X s"
+          [ "$code" -eq 0 ] || status=1
+          printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$k" "$n" "$duplex" "$method" "$objective" \
+            "$seed" "$code" "$st" "${served_a:-}" "${served_b:-$k}" "${secs:-}" "${sca:-}" "${ipopt:-}" >> "$results"
+          awk -v i="$i" -v t="$total" -v tag="$tag" -v a="$t0" -v b="$t1" -v st="$st" -v sv="${served:-?}" \
+              -v code="$code" -v since="$(( $(date +%s) - bench_start ))" 'BEGIN {
+            printf "[%d/%d] %-44s %7.1f s  served %-9s %s%s  (%d s so far)\n", i, t, tag, b - a, sv, st,
+                   code == 0 ? "" : "  EXIT " code, since }' >&2
+        done
+      done
+    done
+  done
+done
+
+# ---- Medians ----
+"$python" - "$results" "$seeds" "$(nproc 2> /dev/null || echo '?')" <<'EOF' | tee "$benchdir/solve-table.md"
+import csv, statistics, sys, time
+path, seeds, cores = sys.argv[1], sys.argv[2], sys.argv[3]
+rows = list(csv.DictReader(open(path), delimiter="\t"))
+groups = {}
+for r in rows:
+    groups.setdefault((int(r["K"]), int(r["N"]), r["duplex"], r["method"], r["objective"]), []).append(r)
+
+def med(rs, key, fmt):
+    v = [float(r[key]) for r in rs if r[key] not in ("", None)]
+    return fmt.format(statistics.median(v)) if v else "-"
+
+print(f"# Solve time, paper-default scenarios, median over {seeds} seed(s)")
+print()
+print(f"{time.strftime('%Y-%m-%d %H:%M')}, {cores} core(s), shared machine: times are indicative. "
+      "Windows scaled to N (s_k <= round(15N/70), e_k in [round(25N/70), round(50N/70)]).")
+print()
+print("| K | N | duplex | method | objective | runs | median s | median SCA it | median Ipopt it | mean served | converged |")
+print("|--:|--:|:--|:--|:--|--:|--:|--:|--:|--:|--:|")
+# Rows: by objective, then method (in the order asked for), then size, then duplex.
+order = {}
+for r in rows:
+    for col in ("objective", "method", "duplex"):
+        order.setdefault((col, r[col]), len(order))
+for key in sorted(groups, key=lambda g: (order[("objective", g[4])], order[("method", g[3])], g[0], g[1],
+                                         order[("duplex", g[2])])):
+    rs = groups[key]
+    ok = [r for r in rs if r["exit"] == "0"]
+    served = [float(r["served"]) for r in ok if r["served"]]
+    mean_served = f"{statistics.mean(served):.2f} / {key[0]}" if served else "-"
+    conv = sum(r["status"] == "converged" for r in rs)
+    failed = len(rs) - len(ok)
+    runs = f"{len(rs)}" + (f" ({failed} failed)" if failed else "")
+    print(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {runs} | {med(ok, 'seconds', '{:.2f}')} "
+          f"| {med(ok, 'sca', '{:g}')} | {med(ok, 'ipopt', '{:g}')} | {mean_served} | {conv} / {len(rs)} |")
+EOF
+printf '==> table written to %s (every run in %s)\n' "$benchdir/solve-table.md" "$runs" >&2
+exit "$status"

@@ -1,0 +1,314 @@
+#!/usr/bin/python3
+"""Draw one sweep's figure (docs/EXPERIMENTS.md) from DIR/results.csv and DIR/experiment.json.
+
+    /usr/bin/python3 scripts/plot_sweep.py DIR [--out OUTDIR] [--report FILE.md]
+    (or: uavrelay plot DIR [--out OUTDIR] [--report FILE.md])
+
+Writes DIR/figures/<figure>.png, DIR/figures/<figure>-summary.csv (mean, 95 % CI, n per point)
+and DIR/figures/<figure>.md (the same as a Markdown table, with what the paper reports); copies
+the PNG to OUTDIR and the Markdown to FILE.md when asked.
+
+Line figures: the mean over seeds of the plot's y column at every x, with bars of
+1.96 * std / sqrt(n) (sample std; no bar when n = 1). y is served_percent (served / K * 100),
+served, served_throughput_mbit or total_throughput_mbit. A run without a certified plan counts
+as 0 when its status is no-feasible-start (the method found no plan serving anyone); any other
+run without a plan (crashed, killed-timeout, error, ...) is left out of the mean and counted
+in the summary's "excluded" column.
+
+Trajectory figures (Fig. 3): the FD and HD plans of the first seed over their scenario, drawn
+by scripts/plot_plan.py.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ZERO_STATUSES = {"no-feasible-start"}
+Y_LABELS = {
+    "served_percent": "Served IoT devices (%)",
+    "served": "Served IoT devices",
+    "served_throughput_mbit": "Served throughput (Mbit)",
+    "total_throughput_mbit": "Total throughput (Mbit)",
+}
+METHOD_ORDER = ["FD", "BFD1", "BFD2", "HD", "BHD1", "BHD2"]
+LINESTYLES = ["-", "--", ":", "-.", (0, (5, 1)), (0, (3, 1, 1, 1))]
+MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
+
+
+def fail(message, code=2):
+    print(f"plot_sweep.py: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        fail(f"{path}: cannot open: {e.strerror}")
+    except json.JSONDecodeError as e:
+        fail(f"{path}: not valid JSON ({e})")
+
+
+def load_rows(path):
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: cannot open: {e.strerror}")
+
+
+def row_value(row, column):
+    """The row's y value, 0 for a no-feasible-start run, None when it is left out."""
+    if row.get("certified") == "true":
+        text = row.get(column, "")
+        if column == "served_percent" and text == "":
+            served, k = row.get("served", ""), row.get("K", "")
+            if served and k and float(k) > 0:
+                return 100.0 * float(served) / float(k)
+        return float(text) if text != "" else None
+    if row.get("status") in ZERO_STATUSES:
+        return 0.0
+    return None
+
+
+def mean_ci(values):
+    n = len(values)
+    if n == 0:
+        return float("nan"), float("nan")
+    mean = sum(values) / n
+    if n == 1:
+        return mean, 0.0
+    var = sum((v - mean) ** 2 for v in values) / (n - 1)
+    return mean, 1.96 * math.sqrt(var) / math.sqrt(n)
+
+
+def method_rank(label):
+    return METHOD_ORDER.index(label) if label in METHOD_ORDER else len(METHOD_ORDER)
+
+
+def summarize(experiment, rows, column):
+    """{(panel, curve, label): {x: (mean, ci, n, excluded)}} and the order of everything."""
+    plot = experiment.get("plot", {})
+    panels_by = plot.get("panels", "none")
+    curves = experiment.get("curves") or [{"name": ""}]
+    curve_names = [c.get("name", "") for c in curves]
+    curve_labels = {c.get("name", ""): c.get("label", c.get("name", "")) for c in curves}
+    groups = {}
+    for row in rows:
+        try:
+            x = float(row["x"]) if row["x"] != "" else 0.0
+        except ValueError:
+            continue
+        panel = {"duplex": row["duplex"].upper(), "method": row["label"], "curve": row["curve"]}.get(panels_by, "")
+        key = (panel, row["curve"], row["label"])
+        groups.setdefault(key, {}).setdefault(x, []).append(row)
+    stats = {}
+    for key, by_x in groups.items():
+        stats[key] = {}
+        for x, rs in by_x.items():
+            values = [v for v in (row_value(r, column) for r in rs) if v is not None]
+            mean, ci = mean_ci(values)
+            stats[key][x] = (mean, ci, len(values), len(rs) - len(values))
+
+    def order(key):
+        panel, curve, label = key
+        ci = curve_names.index(curve) if curve in curve_names else len(curve_names)
+        return (panel, method_rank(label), label, ci)
+
+    keys = sorted(stats, key=order)
+    return stats, keys, curve_names, curve_labels
+
+
+def series_name(curve, label, curve_labels, n_curves, n_labels):
+    cl = curve_labels.get(curve, curve)
+    if n_curves <= 1 or not cl:
+        return label
+    if n_labels <= 1:
+        return cl
+    return f"{label}, {cl}"
+
+
+def plot_lines(experiment, rows, out_png):
+    plot = experiment.get("plot", {})
+    column = plot.get("y", "served_percent")
+    x_scale = float(plot.get("x_scale", experiment.get("x", {}).get("scale", 1.0)))
+    stats, keys, curve_names, curve_labels = summarize(experiment, rows, column)
+    panels = sorted({k[0] for k in keys}, key=lambda p: (method_rank(p), p))
+    if not panels:
+        panels = [""]
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.4 * len(panels), 4.8), squeeze=False)
+    labels_all = sorted({k[2] for k in keys}, key=method_rank)
+    for pi, panel in enumerate(panels):
+        ax = axes[0][pi]
+        pkeys = [k for k in keys if k[0] == panel]
+        labels = sorted({k[2] for k in pkeys}, key=method_rank)
+        curves_here = [c for c in curve_names if any(k[1] == c for k in pkeys)]
+        for key in pkeys:
+            _, curve, label = key
+            xs = sorted(stats[key])
+            means = [stats[key][x][0] for x in xs]
+            cis = [stats[key][x][1] for x in xs]
+            ci_index = curve_names.index(curve) if curve in curve_names else 0
+            li = labels.index(label) if len(curves_here) > 1 else labels_all.index(label)
+            if len(curves_here) > 1:
+                color = f"C{ci_index % 10}"
+                style = LINESTYLES[li % len(LINESTYLES)]
+                marker = MARKERS[li % len(MARKERS)]
+            else:
+                color = f"C{li % 10}"
+                style = "-"
+                marker = MARKERS[li % len(MARKERS)]
+            ax.errorbar([x * x_scale for x in xs], means, yerr=cis, color=color, linestyle=style, marker=marker,
+                        markersize=5, capsize=3, linewidth=1.4,
+                        label=series_name(curve, label, curve_labels, len(curves_here), len(labels)))
+        ax.set_xlabel(plot.get("xlabel", experiment.get("x", {}).get("param", "x")))
+        ax.set_ylabel(plot.get("ylabel", Y_LABELS.get(column, column)))
+        if column == "served_percent":
+            ax.set_ylim(-3, 103)
+        if "ylim" in plot:
+            ax.set_ylim(*plot["ylim"])
+        ax.grid(True, alpha=0.3)
+        if panel and len(panels) > 1:
+            ax.set_title(f"({chr(ord('a') + pi)}) {panel}")
+        ax.legend(fontsize=8, loc=plot.get("legend", "best"))
+    n_seeds = len({r["seed"] for r in rows})
+    fig.suptitle(f"{experiment.get('title', experiment.get('figure', ''))}\n"
+                 f"(mean over {n_seeds} seeds, bars: 95 % CI)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=150)
+    plt.close(fig)
+    return stats, keys, curve_labels, column, x_scale
+
+
+def fmt(v):
+    if v != v:  # nan
+        return "-"
+    return f"{v:.1f}" if abs(v) < 1e4 else f"{v:.4g}"
+
+
+def write_summary(experiment, stats, keys, curve_labels, column, x_scale, csv_path, md_path):
+    with open(csv_path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["panel", "curve", "label", "x", "n", "mean", "ci95", "excluded"])
+        for key in keys:
+            for x in sorted(stats[key]):
+                mean, ci, n, excluded = stats[key][x]
+                w.writerow([key[0], key[1], key[2], f"{x:g}", n, f"{mean:.6g}", f"{ci:.6g}", excluded])
+    n_curves = len({k[1] for k in keys})
+    n_labels = len({k[2] for k in keys})
+    xs = sorted({x for key in keys for x in stats[key]})
+    lines = [f"### {experiment.get('title', experiment.get('figure'))}", ""]
+    if experiment.get("paper"):
+        lines += [f"Paper: {experiment['paper']}.", ""]
+    if experiment.get("notes"):
+        lines += [f"Notes: {experiment['notes']}", ""]
+    lines += [f"{Y_LABELS.get(column, column)}: mean ± 95 % CI (n seeds) per point.", ""]
+    names = []
+    for key in keys:
+        name = series_name(key[1], key[2], curve_labels, n_curves, n_labels)
+        names.append(f"{key[0]}: {name}" if key[0] and key[0] not in name else name)
+    xlabel = experiment.get("plot", {}).get("xlabel", "x")
+    lines.append("| " + xlabel + " | " + " | ".join(names) + " |")
+    lines.append("|---" * (len(names) + 1) + "|")
+    excluded_total = 0
+    for x in xs:
+        cells = []
+        for key in keys:
+            if x in stats[key]:
+                mean, ci, n, excluded = stats[key][x]
+                excluded_total += excluded
+                cells.append(f"{fmt(mean)} ± {fmt(ci)} ({n})")
+            else:
+                cells.append("")
+        lines.append(f"| {x * x_scale:g} | " + " | ".join(cells) + " |")
+    if excluded_total:
+        lines += ["", f"{excluded_total} runs without a certified plan (other than no-feasible-start) are left out."]
+    text = "\n".join(lines) + "\n"
+    with open(md_path, "w") as f:
+        f.write(text)
+    return text
+
+
+def plot_trajectory(experiment, rows, sweep_dir, out_png, plan_script):
+    seeds = sorted({int(r["seed"]) for r in rows})
+    if not seeds:
+        fail("no runs in results.csv", 1)
+    seed = seeds[0]
+    chosen = [r for r in rows if int(r["seed"]) == seed and r.get("certified") == "true"]
+    chosen.sort(key=lambda r: (method_rank(r["label"]), r["curve"]))
+    missing = [r["run_id"] for r in rows if int(r["seed"]) == seed and r.get("certified") != "true"]
+    if missing:
+        print(f"plot_sweep.py: no certified plan for {', '.join(missing)}; not drawn", file=sys.stderr)
+    if not chosen:
+        fail(f"no certified plan for seed {seed}", 1)
+    scenario = os.path.join(sweep_dir, "runs", chosen[0]["run_id"], "scenario.json")
+    plans = [os.path.join(sweep_dir, "runs", r["run_id"], "plan.json") for r in chosen]
+    labels = [r["label"] for r in chosen]  # plot_plan.py adds the served count
+    if not os.path.exists(plan_script):
+        fail(f"{plan_script} not found (the single-plan plotter draws Fig. 3)", 1)
+    cmd = [sys.executable, plan_script, scenario, *plans, "-o", out_png, "--labels", ",".join(labels)]
+    rc = subprocess.call(cmd)
+    if rc != 0:
+        fail(f"{' '.join(cmd)} exited with {rc}", 1)
+    return chosen, seed
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("dir", help="sweep directory (results.csv, experiment.json, runs/)")
+    ap.add_argument("--out", help="also copy the PNG into this directory (e.g. docs/figures)")
+    ap.add_argument("--report", help="also write the Markdown summary to this file")
+    ap.add_argument("--experiment", help="experiment file (default DIR/experiment.json)")
+    ap.add_argument("--plan-script", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot_plan.py"),
+                    help="single-plan plotter for trajectory figures (default scripts/plot_plan.py)")
+    args = ap.parse_args()
+
+    experiment = load_json(args.experiment or os.path.join(args.dir, "experiment.json"))
+    rows = load_rows(os.path.join(args.dir, "results.csv"))
+    if not rows:
+        fail(f"{args.dir}/results.csv has no runs", 1)
+    figure = experiment.get("figure", "figure")
+    fig_dir = os.path.join(args.dir, "figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    out_png = os.path.join(fig_dir, f"{figure}.png")
+    md_path = os.path.join(fig_dir, f"{figure}.md")
+
+    kind = experiment.get("plot", {}).get("kind", "lines")
+    if kind == "trajectory":
+        chosen, seed = plot_trajectory(experiment, rows, args.dir, out_png, args.plan_script)
+        lines = [f"### {experiment.get('title', figure)}", ""]
+        if experiment.get("paper"):
+            lines += [f"Paper: {experiment['paper']}.", ""]
+        lines += [f"Seed {seed}:", "", "| plan | served | served throughput (Mbit) | status |", "|---|---|---|---|"]
+        for r in chosen:
+            lines.append(f"| {r['label']} | {r['served']} / {r['K']} | {float(r['served_throughput_mbit']):.1f} | {r['status']} |")
+        text = "\n".join(lines) + "\n"
+        with open(md_path, "w") as f:
+            f.write(text)
+    else:
+        stats, keys, curve_labels, column, x_scale = plot_lines(experiment, rows, out_png)
+        text = write_summary(experiment, stats, keys, curve_labels, column, x_scale,
+                             os.path.join(fig_dir, f"{figure}-summary.csv"), md_path)
+    print(f"wrote {out_png}")
+    if args.out:
+        os.makedirs(args.out, exist_ok=True)
+        shutil.copy(out_png, os.path.join(args.out, f"{figure}.png"))
+        print(f"copied to {os.path.join(args.out, figure + '.png')}")
+    if args.report:
+        with open(args.report, "w") as f:
+            f.write(text)
+        print(f"wrote {args.report}")
+
+
+if __name__ == "__main__":
+    main()

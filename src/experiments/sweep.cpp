@@ -1,0 +1,428 @@
+// The sweep driver: one forked worker process per run (Ipopt 3.11's MUMPS is not thread-safe,
+// and a crash in a run then takes down only that run), results appended as runs finish, and
+// resumable from whatever a killed sweep left behind (docs/EXPERIMENTS.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+#include "model/json_io.hpp"
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/experiment.hpp"
+
+namespace uavrelay {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using json_io::Json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+ResultRow base_row(const Experiment& e, const RunSpec& run) {
+  ResultRow row;
+  row.figure = e.figure;
+  row.run_id = run.id;
+  row.x_param = e.x_param;
+  row.x = run.x;
+  row.curve = run.curve;
+  row.label = method_label(run.method, run.duplex);
+  row.method = to_string(run.method);
+  row.duplex = to_string(run.duplex);
+  row.objective = to_string(e.objective);
+  row.seed = run.seed;
+  return row;
+}
+
+std::string run_provenance(const Experiment& e, const RunSpec& run, const Settings& s, const SolveResult& r) {
+  Json p;
+  p["tool"] = "uavrelay sweep";
+  p["figure"] = e.figure;
+  p["run_id"] = run.id;
+  p["status"] = to_string(r.status);
+  p["message"] = r.message;
+  p["sca_iterations"] = r.sca_iterations;
+  p["ipopt_iterations"] = r.ipopt_iterations;
+  p["min_served"] = r.min_served;
+  Json settings;
+  settings["duplex"] = to_string(s.duplex);
+  settings["objective"] = to_string(s.objective);
+  settings["method"] = to_string(s.method);
+  settings["min_served"] = s.min_served;
+  settings["time_limit_s"] = s.time_limit_s;
+  Json sets = Json::object();
+  for (const auto& [k, v] : e.solver_set) sets[k] = v;
+  for (const auto& [k, v] : e.curves.at(run.curve_index).solver_set) sets[k] = v;
+  settings["set"] = sets;
+  p["settings"] = settings;
+  return p.dump();
+}
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long long s = std::llround(seconds);
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
+  return buffer;
+}
+
+volatile sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+
+struct Worker {
+  RunSpec run;
+  Clock::time_point started;
+  bool timed_out = false;
+};
+
+// The row of a worker that did not write its result (it crashed, or was killed for time).
+ResultRow failed_row(const Experiment& e, const RunSpec& run, const std::string& run_dir, const std::string& status,
+                     const std::string& message, double wall_s) {
+  ResultRow row = base_row(e, run);
+  row.status = status;
+  row.message = message;
+  row.wall_s = wall_s;
+  std::error_code ec;
+  const fs::path scenario = fs::path(run_dir) / "scenario.json";
+  if (fs::exists(scenario, ec)) {
+    try {
+      row.devices = read_scenario(scenario.string()).num_devices();
+    } catch (const std::exception&) {
+    }
+  }
+  if (row.devices == 0) {
+    try {
+      row.devices = generate_scenario(run_generator_request(e, run)).num_devices();
+    } catch (const std::exception&) {
+    }
+  }
+  return row;
+}
+
+void remove_stale(const fs::path& run_dir) {
+  std::error_code ec;
+  fs::remove(run_dir / "result.json", ec);
+  fs::remove(run_dir / "plan.json", ec);
+  if (fs::is_directory(run_dir, ec))
+    for (const auto& entry : fs::directory_iterator(run_dir, ec))
+      if (entry.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(entry.path(), ec);
+}
+
+}  // namespace
+
+ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string& run_dir) {
+  const auto t0 = Clock::now();
+  const fs::path dir(run_dir);
+  fs::create_directories(dir);
+  remove_stale(dir);  // result.json last, plan.json only if certified: never a stale one
+  ResultRow row = base_row(e, run);
+
+  const Scenario scenario = generate_scenario(run_generator_request(e, run));
+  write_file_atomic((dir / "scenario.json").string(), scenario_to_json_text(scenario));
+  row.devices = scenario.num_devices();
+
+  const Settings settings = run_settings(e, run);
+  SolveResult result;
+  bool solved = false;
+  try {
+    result = solve(scenario, settings);
+    solved = true;
+  } catch (const std::exception& error) {
+    row.status = "error";
+    row.message = error.what();
+  }
+  if (solved) {
+    row.status = to_string(result.status);
+    row.message = result.message;
+    row.min_served = result.min_served;
+    row.sca_iterations = result.sca_iterations;
+    row.ipopt_iterations = result.ipopt_iterations;
+    row.solve_s = result.solve_s;
+    if (has_certified_plan(result.status)) {
+      // The evaluator decides, again, from the plan alone.
+      result.plan.scenario = scenario.name;
+      const Evaluation evaluation = evaluate(scenario, result.plan);
+      if (evaluation.valid) {
+        result.plan.provenance_json = run_provenance(e, run, settings, result);
+        write_file_atomic((dir / "plan.json").string(), plan_to_json_text(result.plan));
+        row.certified = true;
+        row.served = evaluation.served;
+        row.served_throughput_mbit = evaluation.served_throughput_bits / 1e6;
+        row.total_throughput_mbit = evaluation.total_throughput_bits / 1e6;
+      } else {
+        row.message += "; the plan did not pass the evaluator (not written)";
+      }
+    }
+  }
+  row.wall_s = seconds_since(t0);
+  write_file_atomic((dir / "result.json").string(), result_to_json_text(row), /*sync=*/true);
+  return row;
+}
+
+SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
+  Experiment e = read_experiment(o.experiment_path);
+  if (o.seeds) {
+    if (*o.seeds < 1) throw InputError({{"--seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
+    set_seed_count(e, *o.seeds);
+  }
+  if (o.jobs < 1) throw InputError({{"--jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
+  if (o.dir.empty()) throw InputError({{"-o", std::string("give the sweep directory")}});
+  {
+    const auto problems = check_experiment(e);
+    if (!problems.empty()) {
+      std::vector<InputProblem> all;
+      for (const auto& p : problems) all.push_back({o.experiment_path + ": " + p.path, p.message});
+      throw InputError(all);
+    }
+  }
+  const std::vector<RunSpec> all_runs = enumerate_runs(e);
+  std::vector<RunSpec> runs = select_shard(all_runs, o.shard_index, o.shard_count);
+  if (o.limit && *o.limit < runs.size()) runs.resize(*o.limit);
+
+  SweepSummary summary;
+  summary.selected = runs.size();
+  const fs::path dir(o.dir);
+  const fs::path csv = dir / "results.csv";
+  const std::string tag = "sweep " + e.figure + (o.shard_count > 1 ? " shard " + std::to_string(o.shard_index) + "/" +
+                                                                       std::to_string(o.shard_count) : "");
+
+  // ---- the directory: one experiment per directory ----
+  std::error_code ec;
+  const fs::path stored = dir / "experiment.json";
+  if (fs::exists(stored, ec)) {
+    Experiment previous;
+    try {
+      previous = read_experiment(stored.string());
+    } catch (const InputError& error) {
+      throw InputError({{stored.string(), std::string("cannot read the stored experiment: ") + error.what()}});
+    }
+    if (experiment_canonical_json(previous) != experiment_canonical_json(e))
+      throw InputError({{"-o", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
+                                   o.experiment_path + " in what decides the runs); use another directory"}});
+  }
+  std::vector<std::string> skipped;
+  std::vector<ResultRow> finished = scan_results(o.dir, &skipped);
+  std::set<std::string> done;
+  {
+    std::vector<ResultRow> keep;
+    for (auto& row : finished) {
+      if (o.retry_failed && row.is_failure()) continue;  // its result.json goes when it reruns
+      done.insert(row.run_id);
+      keep.push_back(std::move(row));
+    }
+    finished = std::move(keep);
+  }
+  std::vector<RunSpec> todo;
+  for (const auto& run : runs)
+    if (!done.count(run.id)) todo.push_back(run);
+  summary.already_done = runs.size() - todo.size();
+
+  log << tag << ": " << all_runs.size() << " runs in the experiment";
+  if (o.shard_count > 1) log << ", " << select_shard(all_runs, o.shard_index, o.shard_count).size() << " in this shard";
+  if (o.limit) log << ", limited to " << runs.size();
+  log << "; " << summary.already_done << " already done, " << todo.size() << " to do, " << o.jobs << " worker"
+      << (o.jobs == 1 ? "" : "s") << "\n";
+  for (const auto& s : skipped) log << tag << ": ignored an unreadable result (the run is redone): " << s << "\n";
+  if (o.dry_run) {
+    for (std::size_t i = 0; i < todo.size() && i < 5; ++i) log << "  " << todo[i].id << "\n";
+    if (todo.size() > 5) log << "  ... (" << todo.size() - 5 << " more)\n";
+    return summary;
+  }
+
+  fs::create_directories(dir / "runs");
+  write_file_atomic(stored.string(), e.source_text);
+  // results.csv: rebuilt from the result.json files, so a cut-off append never counts.
+  sort_results(e, finished);
+  write_file_atomic(csv.string(), results_to_csv(finished));
+  if (todo.empty()) {
+    log << tag << ": nothing to do; " << csv.string() << " has " << finished.size() << " runs\n";
+    return summary;
+  }
+
+  // ---- signals: stop cleanly; the killed runs are redone next time ----
+  g_stop_signal = 0;
+  struct sigaction action {}, old_int {}, old_term {}, old_hup {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+  sigaction(SIGHUP, &action, &old_hup);
+  // A closed stderr (sweep ... 2>&1 | head) must not kill the sweep.
+  struct sigaction ignore {}, old_pipe {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGPIPE, &ignore, &old_pipe);
+
+  std::ofstream append(csv, std::ios::app);
+  const pid_t parent = ::getpid();
+  const auto started = Clock::now();
+  auto last_progress = Clock::now();
+  std::map<pid_t, Worker> workers;
+  std::size_t next = 0;
+
+  auto progress = [&](const ResultRow* row, bool force) {
+    if (!force && o.progress_interval_s > 0 && seconds_since(last_progress) < o.progress_interval_s) return;
+    last_progress = Clock::now();
+    const double elapsed = seconds_since(started);
+    const std::size_t left = todo.size() - summary.ran;
+    const double eta = summary.ran ? elapsed / summary.ran * left : NAN;
+    log << tag << ": " << summary.already_done + summary.ran << "/" << runs.size() << " done, "
+        << summary.failed << " failed (no certified plan), elapsed " << clock_text(elapsed) << ", left ~" << clock_text(eta);
+    if (row) {
+      log << "  [" << row->run_id << " " << row->status;
+      if (row->served) log << ", served " << *row->served << "/" << row->devices;
+      char t[32];
+      std::snprintf(t, sizeof t, ", %.1f s]", row->wall_s);
+      log << t;
+    }
+    log << "\n";
+    log.flush();
+  };
+
+  auto launch = [&](const RunSpec& run) {
+    const fs::path run_dir = dir / "runs" / run.id;
+    fs::create_directories(run_dir);
+    log.flush();
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+    if (pid == 0) {
+      // ---- the worker ----
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // the sweep killed (even -9): its workers go too
+      if (::getppid() != parent) ::_exit(111);
+      signal(SIGINT, SIG_DFL);
+      signal(SIGTERM, SIG_DFL);
+      signal(SIGHUP, SIG_DFL);
+      signal(SIGPIPE, SIG_DFL);
+      const int out = ::open((run_dir / "worker.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out >= 0) {
+        ::dup2(out, 1);
+        ::dup2(out, 2);
+        ::close(out);
+      }
+      int code = 0;
+      try {
+        (void)execute_run(e, run, run_dir.string());
+      } catch (const std::exception& error) {
+        // Unexpected (e.g. the disk is full): still leave a row, with the reason.
+        std::fprintf(stderr, "error: %s\n", error.what());
+        try {
+          ResultRow row = base_row(e, run);
+          row.status = "error";
+          row.message = error.what();
+          write_file_atomic((run_dir / "result.json").string(), result_to_json_text(row), true);
+        } catch (...) {
+          code = 3;
+        }
+      }
+      std::fflush(stdout);
+      std::fflush(stderr);
+      ::_exit(code);
+    }
+    workers[pid] = Worker{run, Clock::now(), false};
+  };
+
+  auto finish = [&](pid_t pid, int status) {
+    const auto it = workers.find(pid);
+    if (it == workers.end()) return;
+    Worker w = it->second;
+    workers.erase(it);
+    if (g_stop_signal) return;  // stopping: whatever it left is redone next time
+    const fs::path run_dir = dir / "runs" / w.run.id;
+    const fs::path result = run_dir / "result.json";
+    ResultRow row;
+    bool have = false;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(result, ec)) {
+      try {
+        row = result_from_json_text(json_io::read_text_file(result.string()), result.string());
+        have = true;
+      } catch (const InputError&) {
+      }
+    }
+    if (!have) {
+      std::string why;
+      if (w.timed_out)
+        why = "killed after solver.kill_after_s = " + json_io::number_text(e.kill_after_s) + " s";
+      else if (WIFSIGNALED(status))
+        why = std::string("the worker died of signal ") + std::to_string(WTERMSIG(status)) + " (" +
+              strsignal(WTERMSIG(status)) + "); see worker.log";
+      else
+        why = "the worker exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result; see worker.log";
+      row = failed_row(e, w.run, run_dir.string(), w.timed_out ? "killed-timeout" : "crashed", why,
+                       seconds_since(w.started));
+      write_file_atomic(result.string(), result_to_json_text(row), true);
+    }
+    append << result_csv_line(row) << "\n";
+    append.flush();
+    ++summary.ran;
+    if (!row.certified) ++summary.failed;
+    progress(&row, summary.ran == todo.size());
+  };
+
+  while (!g_stop_signal && (next < todo.size() || !workers.empty())) {
+    while (!g_stop_signal && workers.size() < static_cast<std::size_t>(o.jobs) && next < todo.size())
+      launch(todo[next++]);
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      finish(pid, status);
+      continue;
+    }
+    if (pid < 0 && errno != EINTR && errno != ECHILD) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    if (e.kill_after_s > 0)
+      for (auto& [wpid, w] : workers)
+        if (!w.timed_out && seconds_since(w.started) > e.kill_after_s) {
+          w.timed_out = true;
+          ::kill(wpid, SIGKILL);
+        }
+    if (o.progress_interval_s > 0 && seconds_since(last_progress) >= o.progress_interval_s) progress(nullptr, true);
+    struct timespec pause {0, 20 * 1000 * 1000};
+    ::nanosleep(&pause, nullptr);
+  }
+
+  if (g_stop_signal) {
+    summary.interrupted = true;
+    log << tag << ": stopped by signal " << g_stop_signal << "; stopping " << workers.size()
+        << " running worker(s); their runs are redone next time\n";
+    for (const auto& entry : workers) ::kill(entry.first, SIGKILL);
+    for (const auto& entry : workers) {
+      int status = 0;
+      while (::waitpid(entry.first, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    workers.clear();
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGHUP, &old_hup, nullptr);
+  sigaction(SIGPIPE, &old_pipe, nullptr);
+
+  append.close();
+  // The final table, in run order, from the result files themselves.
+  std::vector<ResultRow> rows = scan_results(o.dir);
+  sort_results(e, rows);
+  write_file_atomic(csv.string(), results_to_csv(rows));
+  log << tag << ": " << (summary.interrupted ? "interrupted" : "finished") << ": ran " << summary.ran << " ("
+      << summary.failed << " without a certified plan) in " << clock_text(seconds_since(started)) << "; "
+      << csv.string() << " has " << rows.size() << " runs\n";
+  return summary;
+}
+
+}  // namespace uavrelay

@@ -1,0 +1,424 @@
+// Experiment files, run enumeration, result rows, CSV and merge (docs/EXPERIMENTS.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "uavrelay/experiment.hpp"
+
+namespace fs = std::filesystem;
+using namespace uavrelay;
+
+namespace {
+
+const std::string kSource = UAVRELAY_SOURCE_DIR;
+const std::string kTiny = kSource + "/tests/fixtures/tiny-experiment.json";
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+// The problems of parsing `text`, as "path: message" lines ("" = it parsed).
+std::string problems_of(const std::string& text) {
+  try {
+    (void)experiment_from_json_text(text, "test.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A valid experiment with one field replaced (or removed, when `value` is empty).
+std::string with_field(const std::string& key, const std::string& value) {
+  std::map<std::string, std::string> fields = {
+      {"format", R"("uavrelay-experiment/1")"},
+      {"figure", R"("t")"},
+      {"preset", R"("paper-default")"},
+      {"x", R"({"param": "cache_mbit", "values": [100, 200]})"},
+      {"curves", R"([{"name": "a", "set": {"K": 5}}, {"name": "b", "set": {"K": 6}}])"},
+      {"methods", R"(["sca", "fixed-trajectory"])"},
+      {"duplex", R"(["fd", "hd"])"},
+      {"objective", R"("max-served")"},
+      {"seeds", "3"},
+  };
+  if (value.empty())
+    fields.erase(key);
+  else
+    fields[key] = value;
+  std::string text = "{";
+  for (const auto& [k, v] : fields) text += (text.size() > 1 ? ", \"" : "\"") + k + "\": " + v;
+  return text + "}";
+}
+
+bool generator_has_key(const std::string& key) {
+  for (const auto& [k, _] : generator_keys())
+    if (k == key) return true;
+  return false;
+}
+
+std::vector<fs::path> experiment_files() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(kSource + "/experiments"))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+ResultRow sample_row(const RunSpec& run, const Experiment& e) {
+  ResultRow r;
+  r.figure = e.figure;
+  r.run_id = run.id;
+  r.x_param = e.x_param;
+  r.x = run.x;
+  r.curve = run.curve;
+  r.label = method_label(run.method, run.duplex);
+  r.method = to_string(run.method);
+  r.duplex = to_string(run.duplex);
+  r.objective = to_string(e.objective);
+  r.seed = run.seed;
+  r.devices = 3;
+  r.certified = run.seed % 2 == 1;
+  if (r.certified) {
+    r.served = static_cast<int>(run.index % 4);
+    r.served_throughput_mbit = 12.5 * run.index + 0.1;
+    r.total_throughput_mbit = 1.0 / 3.0 + run.index;
+  }
+  r.status = r.certified ? "converged" : "no-feasible-start";
+  r.sca_iterations = static_cast<int>(run.index);
+  r.ipopt_iterations = 7;
+  r.solve_s = 0.123456789;
+  r.wall_s = 0.2;
+  r.message = "note, with \"quotes\"";
+  return r;
+}
+
+// Writes a fake sweep directory holding `runs` (result.json only).
+void write_fake_sweep(const fs::path& dir, const Experiment& e, const std::vector<RunSpec>& runs) {
+  fs::remove_all(dir);
+  fs::create_directories(dir / "runs");
+  write_file_atomic((dir / "experiment.json").string(), e.source_text);
+  for (const auto& run : runs) {
+    fs::create_directories(dir / "runs" / run.id);
+    write_file_atomic((dir / "runs" / run.id / "result.json").string(), result_to_json_text(sample_row(run, e)));
+  }
+}
+
+}  // namespace
+
+TEST(Experiment, EveryFigureHasAFileThatParses) {
+  std::set<std::string> figures;
+  for (const auto& file : experiment_files()) {
+    SCOPED_TRACE(file.string());
+    Experiment e;
+    ASSERT_NO_THROW(e = read_experiment(file.string()));
+    EXPECT_EQ(e.figure, file.stem().string());
+    figures.insert(e.figure);
+    EXPECT_FALSE(e.methods.empty());
+    EXPECT_FALSE(e.duplexes.empty());
+    EXPECT_GE(e.seeds.size(), e.figure == "fig3" ? 1u : 20u);
+    const auto runs = enumerate_runs(e);
+    EXPECT_EQ(runs.size(), e.x_texts.size() * e.curves.size() * e.methods.size() * e.duplexes.size() * e.seeds.size());
+    // Every scenario can be generated and every setting applied; the one key the solver
+    // adds later (the Figure 4/5 rate threshold) is tolerated until the generator knows it.
+    for (const auto& p : check_experiment(e)) {
+      const bool pending = !generator_has_key("rate_threshold_mbps") &&
+                           p.to_string().find("rate_threshold_mbps") != std::string::npos;
+      EXPECT_TRUE(pending) << p.to_string();
+    }
+  }
+  for (int f = 3; f <= 11; ++f) EXPECT_TRUE(figures.count("fig" + std::to_string(f))) << "fig" << f;
+}
+
+TEST(Experiment, FigureSettingsFollowFiguresMd) {
+  const Experiment fig4 = read_experiment(kSource + "/experiments/fig4.json");
+  EXPECT_EQ(fig4.x_param, "cache_mbit");
+  ASSERT_EQ(fig4.curves.size(), 2u);
+  EXPECT_EQ(fig4.curves[0].set, (KeyValues{{"rate_threshold_mbps", "0.5"}}));
+  EXPECT_EQ(fig4.curves[1].set, (KeyValues{{"rate_threshold_mbps", "1.2"}}));
+  EXPECT_EQ(fig4.duplexes, std::vector<Duplex>{Duplex::FD});
+  EXPECT_EQ(fig4.methods.size(), 3u);
+
+  const Experiment fig10 = read_experiment(kSource + "/experiments/fig10.json");
+  EXPECT_EQ(fig10.objective, Objective::MaxThroughput);
+  EXPECT_EQ(fig10.x_param, "area");
+  EXPECT_EQ(fig10.x_texts, (std::vector<std::string>{"500", "600", "700", "800", "900"}));
+  const auto runs = enumerate_runs(fig10);
+  // Figure 10's min-served: the max-served count of the same method (-1).
+  EXPECT_EQ(run_settings(fig10, runs.front()).min_served, -1);
+
+  const Experiment fig11 = read_experiment(kSource + "/experiments/fig11.json");
+  EXPECT_EQ(fig11.x_texts.front(), "5000000");  // passed to the generator as a whole number
+  const auto request = run_generator_request(fig11, enumerate_runs(fig11).front());
+  EXPECT_EQ(request.overrides.back(), (std::pair<std::string, std::string>{"bandwidth_hz", "5000000"}));
+
+  const Experiment fig3 = read_experiment(kSource + "/experiments/fig3.json");
+  EXPECT_TRUE(fig3.x_param.empty());
+  EXPECT_EQ(enumerate_runs(fig3).size(), 2u);  // FD and HD, one seed
+}
+
+TEST(Experiment, BadFilesGiveErrorsNamingTheField) {
+  EXPECT_EQ(problems_of(with_field("seeds", "3")), "");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with_field("preset", ""), "preset: missing"},
+      {with_field("preset", R"("fig99")"), "preset: unknown preset \"fig99\""},
+      {with_field("format", R"("uavrelay-experiment/2")"), "format: must be"},
+      {with_field("figure", R"("a b")"), "figure: must be"},
+      {with_field("methods", R"(["sca", "magic"])"), "methods[1]: must be sca, fixed-trajectory or fixed-resources"},
+      {with_field("methods", R"(["sca", "sca"])"), "methods[1]: duplicate method"},
+      {with_field("methods", "[]"), "methods: must list at least one"},
+      {with_field("duplex", R"(["fd", "xd"])"), "duplex[1]: must be \"fd\" or \"hd\""},
+      {with_field("duplex", ""), "duplex: missing"},
+      {with_field("objective", R"("min-cost")"), "objective: must be"},
+      {with_field("seeds", "0"), "seeds: must be >= 1"},
+      {with_field("seeds", R"("many")"), "seeds: expected a count N"},
+      {with_field("seeds", "[1, 2, 1]"), "seeds[2]: duplicate seed 1"},
+      {with_field("seeds", "[1, 2.5]"), "seeds[1]: expected an integer"},
+      {with_field("x", R"({"param": "cache_mbit", "values": [100, "big"]})"), "x.values[1]: expected a number"},
+      {with_field("x", R"({"param": "cache_mbit", "values": [100, 100.0]})"), "x.values[1]: duplicate value 100"},
+      {with_field("x", R"({"param": "cache_mbit", "values": []})"), "x.values: must list at least one value"},
+      {with_field("x", R"({"values": [1]})"), "x.param: missing"},
+      {with_field("x", R"({"param": "K", "values": [1], "step": 2})"), "x.step: unknown field"},
+      {with_field("curves", R"([{"name": "a"}, {"name": "a"}])"), "curves[1].name: duplicate name \"a\""},
+      {with_field("curves", R"x([{"name": "e=[1,2]"}, {"name": "e=(1,2)"}])x"), "curves[1].name: duplicate name"},
+      {with_field("curves", R"([{"set": {"K": 5}}])"), "curves[0].name: missing"},
+      {with_field("curves", R"([{"name": "a", "set": {"K": [5]}}])"), "curves[0].set.K: expected a number or a string"},
+      {with_field("curves", R"([{"name": "a", "set": {"cache_mbit": 5}}])"), "curves[0].set.cache_mbit: is the x axis parameter"},
+      {with_field("curves", R"([{"name": "a", "solver_set": {"duplex": "hd"}}])"), "curves[0].solver_set.duplex: is given by"},
+      {with_field("curves", R"([{"name": "a", "colour": "red"}])"), "curves[0].colour: unknown field"},
+      {with_field("solver", R"({"time_limit_s": -1})"), "solver.time_limit_s: must be >= 0"},
+      {with_field("solver", R"({"set": {"method": "sca"}})"), "solver.set.method: is given by"},
+      {with_field("plot", R"({"y": "happiness"})"), "plot.y: must be one of"},
+      {with_field("plot", R"({"panels": "seed"})"), "plot.panels: must be one of"},
+      {with_field("curvse", "[]"), "curvse: unknown field"},
+      {R"({"format": "uavrelay-experiment/1", "figure": "t", "preset": 5})", "preset: expected a string"},
+      {"[1, 2]", "must be a JSON object"},
+      {"{\"format\": \"uavrelay-experiment/1\",\n \"figure\": \"t\" \"preset\": \"x\"}", "figure: not valid JSON in test.json at line 2"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string got = problems_of(text);
+    EXPECT_NE(got.find(expected), std::string::npos) << "expected \"" << expected << "\" in:\n" << got << "\nfor " << text;
+  }
+  // Comments are allowed.
+  EXPECT_EQ(problems_of(with_field("notes", R"("anything")")), "");
+  EXPECT_EQ(problems_of(with_field("_why", R"({"a": 1})")), "");
+  // A missing file names the file.
+  try {
+    (void)read_experiment("/nonexistent/exp.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/exp.json: cannot open"), std::string::npos);
+  }
+}
+
+TEST(Experiment, CheckNamesTheFieldThatSetABadGeneratorOrSolverKey) {
+  auto check = [](const std::string& key, const std::string& value) {
+    std::string text;
+    for (const auto& p : check_experiment(experiment_from_json_text(with_field(key, value)))) text += p.to_string() + "\n";
+    return text;
+  };
+  EXPECT_EQ(check("seeds", "3"), "");
+  EXPECT_NE(check("curves", R"([{"name": "a", "set": {"bogus": 1}}])").find("curves[0].set.bogus: --set bogus: unknown key"),
+            std::string::npos);
+  EXPECT_NE(check("set", R"({"end_max": 500})").find("set.end_max:"), std::string::npos);
+  EXPECT_NE(check("x", R"({"param": "data_max_mbit", "values": [50, -1]})").find("x.values[1]: --set data_max_mbit:"),
+            std::string::npos);
+  EXPECT_NE(check("solver", R"({"set": {"bogus_setting": 1}})").find("solver.set.bogus_setting:"), std::string::npos);
+  EXPECT_NE(check("solver", R"({"set": {"max_iterations": 0}})").find("max_iterations: must be >= 1"), std::string::npos);
+  EXPECT_NE(check("curves", R"([{"name": "a", "solver_set": {"penalty_growth": "fast"}}])")
+                .find("curves[0].solver_set.penalty_growth:"),
+            std::string::npos);
+}
+
+TEST(Experiment, RunEnumerationCountOrderAndStableIds) {
+  const Experiment e = read_experiment(kTiny);
+  const auto runs = enumerate_runs(e);
+  ASSERT_EQ(runs.size(), 8u);  // 2 x * 1 curve * 1 method * 2 duplex * 2 seeds
+  EXPECT_EQ(runs[0].id, "x=150_curve=short_method=sca_duplex=fd_seed=1");
+  EXPECT_EQ(runs[1].id, "x=150_curve=short_method=sca_duplex=fd_seed=2");
+  EXPECT_EQ(runs[2].id, "x=150_curve=short_method=sca_duplex=hd_seed=1");
+  EXPECT_EQ(runs[7].id, "x=250_curve=short_method=sca_duplex=hd_seed=2");
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].index, i);
+  // The same file gives the same ids; ids are unique in every experiment.
+  EXPECT_EQ(enumerate_runs(read_experiment(kTiny))[5].id, runs[5].id);
+  for (const auto& file : experiment_files()) {
+    std::set<std::string> ids;
+    for (const auto& run : enumerate_runs(read_experiment(file.string()))) {
+      EXPECT_TRUE(ids.insert(run.id).second) << run.id;
+      EXPECT_EQ(run.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._=+-"),
+                std::string::npos)
+          << run.id;
+    }
+  }
+  EXPECT_EQ(sanitize_id_part("e=[40, 45] ü/x"), "e=-40--45-----x");
+  EXPECT_EQ(make_run_id("5000000", "", Method::FixedResources, Duplex::HD, 12),
+            "x=5000000_method=fixed-resources_duplex=hd_seed=12");
+  EXPECT_EQ(make_run_id("", "", Method::SCA, Duplex::FD, 1), "method=sca_duplex=fd_seed=1");
+  EXPECT_EQ(method_label(Method::FixedTrajectory, Duplex::HD), "BHD1");
+  EXPECT_EQ(method_label(Method::FixedResources, Duplex::FD), "BFD2");
+
+  // --seeds N replaces the seed list by 1..N.
+  Experiment more = e;
+  set_seed_count(more, 5);
+  EXPECT_EQ(enumerate_runs(more).size(), 20u);
+  EXPECT_EQ(experiment_canonical_json(more), experiment_canonical_json(e));  // seeds do not decide a run
+
+  // The generator request: preset, seed, base set, curve set, then x.
+  const auto request = run_generator_request(e, runs[3]);
+  EXPECT_EQ(request.preset, "paper-default");
+  EXPECT_EQ(request.seed, 2u);
+  ASSERT_FALSE(request.overrides.empty());
+  EXPECT_EQ(request.overrides.front(), (std::pair<std::string, std::string>{"K", "3"}));
+  EXPECT_EQ(request.overrides.back(), (std::pair<std::string, std::string>{"cache_mbit", "150"}));
+  const Settings s = run_settings(e, runs[3]);
+  EXPECT_EQ(s.duplex, Duplex::HD);
+  EXPECT_EQ(s.time_limit_s, 60);
+}
+
+TEST(Experiment, ShardsPartitionTheRuns) {
+  const auto runs = enumerate_runs(read_experiment(kSource + "/experiments/fig10.json"));
+  for (int n : {1, 2, 3, 7}) {
+    std::set<std::string> seen;
+    std::size_t total = 0;
+    for (int i = 1; i <= n; ++i) {
+      const auto shard = select_shard(runs, i, n);
+      EXPECT_LE(shard.size(), runs.size() / n + 1);
+      for (const auto& run : shard) EXPECT_TRUE(seen.insert(run.id).second);
+      total += shard.size();
+    }
+    EXPECT_EQ(total, runs.size());
+  }
+  EXPECT_EQ(parse_shard("3/10"), (std::pair<int, int>{3, 10}));
+  for (const char* bad : {"0/2", "3/2", "1/0", "a/b", "1", "1/2/3", "-1/2", ""}) EXPECT_THROW(parse_shard(bad), InputError) << bad;
+}
+
+TEST(Experiment, CsvAndJsonRoundTrip) {
+  Experiment e = read_experiment(kTiny);
+  e.curves[0].name = "odd, \"curve\"\nname";  // quoting
+  std::vector<ResultRow> rows;
+  for (const auto& run : enumerate_runs(e)) rows.push_back(sample_row(run, e));
+  rows[1].served_throughput_mbit = 1e-300;
+  rows[2].solve_s = 123456789.125;
+  const std::string csv = results_to_csv(rows);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), results_csv_header());
+  for (const char* column : {"figure", "x", "curve", "seed", "duplex", "method", "objective", "K", "served",
+                             "served_throughput_mbit", "total_throughput_mbit", "solve_s", "status"})
+    EXPECT_NE(std::find(result_columns().begin(), result_columns().end(), column), result_columns().end()) << column;
+  const auto back = results_from_csv(csv, "r.csv");
+  ASSERT_EQ(back.size(), rows.size());
+  EXPECT_EQ(results_to_csv(back), csv);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(back[i].curve, rows[i].curve);
+    EXPECT_EQ(back[i].served, rows[i].served);
+    EXPECT_EQ(back[i].total_throughput_mbit, rows[i].total_throughput_mbit);  // exact doubles
+    EXPECT_EQ(back[i].solve_s, rows[i].solve_s);
+    const ResultRow j = result_from_json_text(result_to_json_text(rows[i]), "result.json");
+    EXPECT_EQ(result_csv_line(j), result_csv_line(rows[i]));
+    EXPECT_EQ(j.message, rows[i].message);
+  }
+  EXPECT_EQ(*rows[0].served_percent(), 100.0 * *rows[0].served / 3);
+  EXPECT_FALSE(rows[1].served_percent().has_value());
+  EXPECT_THROW(results_from_csv("figure,run_id\nfig,x\n", "r.csv"), InputError);
+  EXPECT_THROW(results_from_csv(csv + "\"unterminated\n", "r.csv"), InputError);
+}
+
+TEST(Experiment, MergeOfShardsEqualsTheWholeSweep) {
+  const Experiment e = read_experiment(kTiny);
+  const auto runs = enumerate_runs(e);
+  const fs::path base = fs::temp_directory_path() / ("uavrelay-test-merge-" + std::to_string(::getpid()));
+  write_fake_sweep(base / "whole", e, runs);
+  write_fake_sweep(base / "s1", e, select_shard(runs, 1, 2));
+  write_fake_sweep(base / "s2", e, select_shard(runs, 2, 2));
+  std::ostringstream log;
+  MergeOptions whole_opts{{(base / "whole").string()}, (base / "whole-merged").string(), true};
+  merge_sweeps(whole_opts, log);
+  MergeOptions shard_opts{{(base / "s2").string(), (base / "s1").string()}, (base / "merged").string(), true};
+  const MergeSummary summary = merge_sweeps(shard_opts, log);
+  EXPECT_EQ(summary.rows, runs.size());
+  EXPECT_EQ(summary.missing, 0u);
+  EXPECT_EQ(summary.duplicates, 0u);
+  const std::string merged = read_text(base / "merged" / "results.csv");
+  EXPECT_EQ(merged, read_text(base / "whole-merged" / "results.csv"));
+  // In run order, every row once.
+  std::vector<ResultRow> expected;
+  for (const auto& run : runs) expected.push_back(sample_row(run, e));
+  EXPECT_EQ(merged, results_to_csv(expected));
+  for (const auto& run : runs) EXPECT_TRUE(fs::exists(base / "merged" / "runs" / run.id / "result.json"));
+  EXPECT_EQ(read_text(base / "merged" / "experiment.json"), e.source_text);
+
+  // Another experiment is refused; the output may not be an input.
+  Experiment other = experiment_from_json_text(with_field("seeds", "3"));
+  write_fake_sweep(base / "other", other, enumerate_runs(other));
+  MergeOptions mixed{{(base / "s1").string(), (base / "other").string()}, (base / "mixed").string(), true};
+  EXPECT_THROW(merge_sweeps(mixed, log), InputError);
+  MergeOptions self{{(base / "s1").string()}, (base / "s1").string(), true};
+  EXPECT_THROW(merge_sweeps(self, log), InputError);
+  // A shard merged twice counts its rows once.
+  MergeOptions twice{{(base / "s1").string(), (base / "s1").string()}, (base / "twice").string(), false};
+  const MergeSummary t = merge_sweeps(twice, log);
+  EXPECT_EQ(t.rows, select_shard(runs, 1, 2).size());
+  EXPECT_EQ(t.duplicates, t.rows);
+  EXPECT_EQ(t.missing, runs.size() - t.rows);
+  fs::remove_all(base);
+}
+
+TEST(Experiment, ScanSkipsUnreadableResultsAndSortsInRunOrder) {
+  const Experiment e = read_experiment(kTiny);
+  const auto runs = enumerate_runs(e);
+  const fs::path dir = fs::temp_directory_path() / ("uavrelay-test-scan-" + std::to_string(::getpid()));
+  std::vector<RunSpec> reversed(runs.rbegin(), runs.rend());
+  write_fake_sweep(dir, e, reversed);
+  // A half-written result (impossible with write_file_atomic, but a disk may do anything).
+  std::ofstream(dir / "runs" / runs[2].id / "result.json") << "{\"figure\": \"tiny\", \"run_";
+  // A temporary file left by a killed writer is no result.
+  fs::create_directories(dir / "runs" / "x=999_curve=short_method=sca_duplex=fd_seed=1");
+  std::ofstream(dir / "runs" / "x=999_curve=short_method=sca_duplex=fd_seed=1" / "result.json.tmp.42") << "{}";
+  std::vector<std::string> skipped;
+  auto rows = scan_results(dir.string(), &skipped);
+  EXPECT_EQ(rows.size(), runs.size() - 1);
+  EXPECT_EQ(skipped.size(), 1u);
+  sort_results(e, rows);
+  std::vector<std::string> ids;
+  for (const auto& r : rows) ids.push_back(r.run_id);
+  std::vector<std::string> expected;
+  for (const auto& run : runs)
+    if (run.index != 2) expected.push_back(run.id);
+  EXPECT_EQ(ids, expected);
+  fs::remove_all(dir);
+}
+
+TEST(Experiment, ExecuteRunWritesScenarioPlanAndResult) {
+  const Experiment e = read_experiment(kTiny);
+  const auto runs = enumerate_runs(e);
+  const fs::path dir = fs::temp_directory_path() / ("uavrelay-test-run-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "plan.json") << "stale";  // from a run cut off earlier
+  const ResultRow row = execute_run(e, runs[0], dir.string());
+  EXPECT_EQ(row.run_id, runs[0].id);
+  EXPECT_EQ(row.devices, 3);
+  EXPECT_EQ(row.figure, "tiny");
+  EXPECT_EQ(row.x, "150");
+  EXPECT_EQ(row.seed, 1u);
+  const Scenario scenario = read_scenario((dir / "scenario.json").string());
+  EXPECT_EQ(scenario.num_devices(), 3);
+  EXPECT_DOUBLE_EQ(scenario.cache_bits, 150e6);
+  const ResultRow stored = result_from_json_text(read_text(dir / "result.json"));
+  EXPECT_EQ(result_csv_line(stored), result_csv_line(row));
+  if (row.certified) {
+    const Plan plan = read_plan((dir / "plan.json").string());
+    const Evaluation ev = evaluate(scenario, plan);
+    EXPECT_TRUE(ev.valid);
+    EXPECT_EQ(ev.served, *row.served);
+  } else {
+    EXPECT_FALSE(fs::exists(dir / "plan.json"));
+  }
+  fs::remove_all(dir);
+}

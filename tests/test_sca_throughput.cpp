@@ -1,0 +1,169 @@
+// Max-throughput (Algorithms 3 and 4) and the benchmark schemes of paper Section V
+// (fixed trajectory BFD1/BHD1, fixed resources BFD2/BHD2), end to end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+#include "uavrelay/channel.hpp"
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/solve.hpp"
+
+namespace {
+
+using namespace uavrelay;
+using uavrelay::testing::default_scenario;
+using uavrelay::testing::make_device;
+
+Scenario small_random(std::uint64_t seed, const char* data_min = "20", const char* data_max = "60") {
+  GeneratorRequest req;
+  req.preset = "paper-default";
+  req.seed = seed;
+  req.overrides = {{"K", "4"}, {"N", "24"}, {"start_max", "6"}, {"end_min", "9"}, {"end_max", "18"},
+                   {"data_min_mbit", data_min}, {"data_max_mbit", data_max}};
+  return generate_scenario(req);
+}
+
+SolveResult run(const Scenario& s, Duplex d, Objective o, Method m, int min_served = -1) {
+  Settings settings;
+  settings.duplex = d;
+  settings.objective = o;
+  settings.method = m;
+  settings.min_served = min_served;
+  return solve(s, settings);
+}
+
+void expect_valid(const Scenario& s, const SolveResult& r) {
+  ASSERT_TRUE(has_certified_plan(r.status)) << to_string(r.status) << ": " << r.message;
+  const Evaluation ev = evaluate(s, r.plan);
+  EXPECT_TRUE(ev.valid) << (ev.violations.empty() ? "" : ev.violations.front().message);
+  EXPECT_TRUE(ev.claims_true);
+}
+
+TEST(MaxThroughput, ServesAtLeastTheMaxServedCountAndDeliversAtLeastItsStart) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Scenario s = small_random(seed);
+    for (Duplex d : {Duplex::FD, Duplex::HD}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " " + to_string(d));
+      const SolveResult served = run(s, d, Objective::MaxServed, Method::SCA);
+      const SolveResult tp = run(s, d, Objective::MaxThroughput, Method::SCA);
+      expect_valid(s, served);
+      expect_valid(s, tp);
+      EXPECT_EQ(tp.plan.objective, Objective::MaxThroughput);
+      EXPECT_EQ(tp.min_served, served.evaluation.served);  // default N = the max-served count
+      EXPECT_GE(tp.evaluation.served, tp.min_served);
+      // "At least its start": 1e-9 relative absorbs rounding in the bit sums.
+      EXPECT_GE(tp.evaluation.total_throughput_bits, tp.start_total_throughput_mbit * 1e6 * (1 - 1e-9));
+      EXPECT_GE(tp.evaluation.total_throughput_bits, served.evaluation.total_throughput_bits * (1 - 1e-9));
+    }
+  }
+}
+
+TEST(MaxThroughput, PartialDeliveriesRaiseTheTotalWhenNotEveryoneCanBeServed) {
+  // Heavy data: not every device fits, so the throughput phase has partial bits to win.
+  double start_total = 0, final_total = 0;
+  int phases = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scenario s = small_random(seed, "150", "300");
+    Settings settings;
+    settings.objective = Objective::MaxThroughput;
+    settings.max_iterations = 20;  // enough to see the gain; convergence is slow (first order)
+    const SolveResult tp = solve(s, settings);
+    expect_valid(s, tp);
+    EXPECT_GE(tp.evaluation.served, tp.min_served);
+    for (const auto& it : tp.history) phases += it.phase == "throughput";
+    start_total += tp.start_total_throughput_mbit;
+    final_total += tp.evaluation.total_throughput_bits / 1e6;
+  }
+  EXPECT_GT(phases, 0);
+  // Strictly more in sum: partial deliveries count (MODEL.md total throughput).
+  EXPECT_GT(final_total, start_total * 1.01);
+}
+
+TEST(Benchmarks, FixedTrajectoryFollowsTheStraightLineExactly) {
+  const Scenario s = small_random(2);
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    for (Objective o : {Objective::MaxServed, Objective::MaxThroughput}) {
+      const SolveResult r = run(s, d, o, Method::FixedTrajectory);
+      expect_valid(s, r);
+      EXPECT_EQ(r.plan.method, "fixed-trajectory");
+      const std::vector<Vec2> line = straight_line(s);
+      for (int n = 0; n < s.slots; ++n) {
+        // The trajectory is fixed by equal bounds, so it comes back to rounding (1e-9 m).
+        EXPECT_NEAR(r.plan.trajectory_m[n].x, line[n].x, 1e-9);
+        EXPECT_NEAR(r.plan.trajectory_m[n].y, line[n].y, 1e-9);
+      }
+    }
+  }
+}
+
+TEST(Benchmarks, FixedResourcesCarryExactlyTheEqualShares) {
+  const Scenario s = small_random(3);
+  const int K = s.num_devices();
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    for (Objective o : {Objective::MaxServed, Objective::MaxThroughput}) {
+      const SolveResult r = run(s, d, o, Method::FixedResources);
+      expect_valid(s, r);
+      EXPECT_EQ(r.plan.method, "fixed-resources");
+      for (int k = 0; k < K; ++k) {
+        const Windows w = device_windows(s, k, d);
+        const DevicePlan& dp = r.plan.devices[k];
+        for (int n = 1; n <= s.slots; ++n) {
+          const bool up = dp.served && w.in_uplink(n), down = dp.served && w.in_downlink(n);
+          // Exact shares: the fixed values travel through Ipopt as parameters; 1e-12 is rounding.
+          EXPECT_NEAR(dp.uplink_bandwidth[n - 1], up ? 1.0 / K : 0.0, 1e-12);
+          EXPECT_NEAR(dp.uplink_power_w[n - 1], up ? s.devices[k].power_w : 0.0, 1e-15);
+          EXPECT_NEAR(dp.downlink_bandwidth[n - 1], down ? 1.0 / K : 0.0, 1e-12);
+          EXPECT_NEAR(dp.downlink_power_w[n - 1], down ? s.uav_power_w / K : 0.0, 1e-15);
+        }
+      }
+    }
+  }
+}
+
+TEST(Benchmarks, ScaServesAtLeastAsManyAsEitherBenchmarkAndThroughputBeatsServed) {
+  int sca = 0, fixed_trajectory = 0, fixed_resources = 0;
+  double served_total = 0, throughput_total = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scenario s = small_random(seed + 10);
+    const SolveResult a = run(s, Duplex::FD, Objective::MaxServed, Method::SCA);
+    const SolveResult b = run(s, Duplex::FD, Objective::MaxServed, Method::FixedTrajectory);
+    const SolveResult c = run(s, Duplex::FD, Objective::MaxServed, Method::FixedResources);
+    const SolveResult t = run(s, Duplex::FD, Objective::MaxThroughput, Method::SCA);
+    for (const SolveResult* r : {&a, &b, &c, &t}) expect_valid(s, *r);
+    sca += a.evaluation.served;
+    fixed_trajectory += b.evaluation.served;
+    fixed_resources += c.evaluation.served;
+    served_total += a.evaluation.total_throughput_bits;
+    throughput_total += t.evaluation.total_throughput_bits;
+  }
+  EXPECT_GE(sca, fixed_trajectory);
+  EXPECT_GE(sca, fixed_resources);
+  EXPECT_GE(throughput_total, served_total * (1 - 1e-9));
+}
+
+TEST(MaxThroughput, TooManyRequiredGivesTooFewServedWithTheBestCount) {
+  Scenario s = default_scenario(30);
+  s.devices = {make_device("easy", {450, 150}, 5, 2, 10), make_device("huge", {420, 160}, 1e5, 2, 10)};
+  // More than K.
+  SolveResult r = run(s, Duplex::FD, Objective::MaxThroughput, Method::SCA, 3);
+  EXPECT_EQ(r.status, SolveStatus::TooFewServed);
+  EXPECT_NE(r.message.find("only 2"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("best found serves 1"), std::string::npos) << r.message;
+  // More than can be served.
+  r = run(s, Duplex::FD, Objective::MaxThroughput, Method::SCA, 2);
+  EXPECT_EQ(r.status, SolveStatus::TooFewServed);
+  EXPECT_NE(r.message.find("best found serves 1"), std::string::npos) << r.message;
+  EXPECT_FALSE(has_certified_plan(r.status));
+  // allow_fewer plans for the best count instead.
+  Settings settings;
+  settings.objective = Objective::MaxThroughput;
+  settings.min_served = 2;
+  settings.allow_fewer = true;
+  r = solve(s, settings);
+  expect_valid(s, r);
+  EXPECT_EQ(r.evaluation.served, 1);
+  EXPECT_EQ(r.min_served, 1);
+}
+
+}  // namespace
