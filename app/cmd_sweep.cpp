@@ -97,7 +97,7 @@ int run_program(const std::vector<std::string>& argv) {
 }
 
 struct PlotCliOptions {
-  std::string dir;
+  std::vector<std::string> dirs;
   std::string out;
   std::string report;
   std::string python;
@@ -105,12 +105,14 @@ struct PlotCliOptions {
 };
 
 int run_plot_command(const PlotCliOptions& c) {
-  if (!fs::exists(fs::path(c.dir) / "results.csv"))
-    throw InputError({{c.dir, "no results.csv: not a sweep directory (uavrelay sweep EXPERIMENT -o DIR)"}});
+  for (const auto& dir : c.dirs)
+    if (!fs::exists(fs::path(dir) / "results.csv"))
+      throw InputError({{dir, "no results.csv: not a sweep directory (uavrelay sweep EXPERIMENT -o DIR)"}});
   std::string python = c.python;
   if (python.empty()) python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string script = c.script.empty() ? find_script("plot_sweep.py") : c.script;
-  std::vector<std::string> argv = {python, script, c.dir};
+  std::vector<std::string> argv = {python, script};
+  argv.insert(argv.end(), c.dirs.begin(), c.dirs.end());
   if (!c.out.empty()) argv.insert(argv.end(), {"--out", c.out});
   if (!c.report.empty()) argv.insert(argv.end(), {"--report", c.report});
   const int rc = run_program(argv);
@@ -156,10 +158,10 @@ void register_sweep(CLI::App& app, int& exit_code) {
 
   // ---- plot ----
   auto plot = std::make_shared<PlotCliOptions>();
-  auto* p = app.add_subcommand("plot", "draw a sweep's figure as PNG (DIR/figures/), via scripts/plot_sweep.py");
-  p->add_option("dir", plot->dir, "sweep directory")->required();
+  auto* p = app.add_subcommand("plot", "draw sweeps' figures as PNG (DIR/figures/), via scripts/plot_sweep.py");
+  p->add_option("dirs", plot->dirs, "sweep directories")->required();
   p->add_option("--out", plot->out, "also copy the PNGs here (e.g. docs/figures)");
-  p->add_option("--report", plot->report, "also write a Markdown table of the means (95% CI) here");
+  p->add_option("--report", plot->report, "also write the Markdown tables of the means (95% CI) of all DIRs here");
   p->add_option("--python", plot->python, "Python with matplotlib (default /usr/bin/python3)");
   p->add_option("--script", plot->script, "the plot script (default scripts/plot_sweep.py of the source tree)");
   p->callback([plot, &exit_code] { exit_code = run_guarded([&] { return run_plot_command(*plot); }); });

@@ -17,6 +17,7 @@
 #   BENCH_METHODS     any of: sca fixed-trajectory fixed-resources      [sca]
 #   BENCH_OBJECTIVES  any of: max-served max-throughput                 [max-served]
 #   BENCH_MICRO       0 skips the Google Benchmark programs             [1]
+#   BENCH_TIME_LIMIT  --time-limit of each solve in seconds, 0 = none   [0]
 #   PYTHON            python3 for the medians (stdlib only)             [/usr/bin/python3]
 #
 # The windows of paper-default (s_k in [2, 15], e_k in [25, 50] for N = 70) are scaled to N:
@@ -35,6 +36,7 @@ duplexes=${BENCH_DUPLEX:-fd hd}
 methods=${BENCH_METHODS:-sca}
 objectives=${BENCH_OBJECTIVES:-max-served}
 micro=${BENCH_MICRO:-1}
+time_limit=${BENCH_TIME_LIMIT:-0}
 python=${PYTHON:-/usr/bin/python3}
 command -v "$python" > /dev/null 2>&1 || python=python3
 
@@ -44,6 +46,7 @@ case $seeds in '' | *[!0-9]* | 0) fail "BENCH_SEEDS: expected a whole number >= 
 for size in $sizes; do
   case $size in [0-9]*x[0-9]*) ;; *) fail "BENCH_SIZES: expected KxN, got \"$size\"" ;; esac
 done
+case $time_limit in '' | *[!0-9.]*) fail "BENCH_TIME_LIMIT: expected seconds, got \"$time_limit\"" ;; esac
 mkdir -p "$runs"
 status=0
 
@@ -98,7 +101,7 @@ for size in $sizes; do
           t0=$(date +%s.%N)
           set +e
           out=$("$cli" solve "$scenario" --quiet --duplex "$duplex" --method "$method" --objective "$objective" \
-                  -o "$runs/$tag.plan.json" --log "$runs/$tag.iterations.csv" 2> "$runs/$tag.stderr.txt")
+                  --time-limit "$time_limit" -o "$runs/$tag.plan.json" --log "$runs/$tag.iterations.csv" 2> "$runs/$tag.stderr.txt")
           code=$?
           set -e
           t1=$(date +%s.%N)
@@ -124,9 +127,9 @@ for size in $sizes; do
 done
 
 # ---- Medians ----
-"$python" - "$results" "$seeds" "$(nproc 2> /dev/null || echo '?')" <<'EOF' | tee "$benchdir/solve-table.md"
+"$python" - "$results" "$seeds" "$(nproc 2> /dev/null || echo '?')" "$time_limit" <<'EOF' | tee "$benchdir/solve-table.md"
 import csv, statistics, sys, time
-path, seeds, cores = sys.argv[1], sys.argv[2], sys.argv[3]
+path, seeds, cores, limit = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
 rows = list(csv.DictReader(open(path), delimiter="\t"))
 groups = {}
 for r in rows:
@@ -139,10 +142,11 @@ def med(rs, key, fmt):
 print(f"# Solve time, paper-default scenarios, median over {seeds} seed(s)")
 print()
 print(f"{time.strftime('%Y-%m-%d %H:%M')}, {cores} core(s), shared machine: times are indicative. "
-      "Windows scaled to N (s_k <= round(15N/70), e_k in [round(25N/70), round(50N/70)]).")
+      "Windows scaled to N (s_k <= round(15N/70), e_k in [round(25N/70), round(50N/70)])."
+      + (f" Time limit {limit:g} s per solve." if limit > 0 else ""))
 print()
-print("| K | N | duplex | method | objective | runs | median s | median SCA it | median Ipopt it | mean served | converged |")
-print("|--:|--:|:--|:--|:--|--:|--:|--:|--:|--:|--:|")
+print("| K | N | duplex | method | objective | runs | median s | median SCA it | median Ipopt it | mean served | converged | other status |")
+print("|--:|--:|:--|:--|:--|--:|--:|--:|--:|--:|--:|:--|")
 # Rows: by objective, then method (in the order asked for), then size, then duplex.
 order = {}
 for r in rows:
@@ -155,10 +159,15 @@ for key in sorted(groups, key=lambda g: (order[("objective", g[4])], order[("met
     served = [float(r["served"]) for r in ok if r["served"]]
     mean_served = f"{statistics.mean(served):.2f} / {key[0]}" if served else "-"
     conv = sum(r["status"] == "converged" for r in rs)
+    others = {}
+    for r in rs:
+        if r["status"] != "converged":
+            others[r["status"]] = others.get(r["status"], 0) + 1
+    other = ", ".join(f"{n} {s}" for s, n in others.items()) or "-"
     failed = len(rs) - len(ok)
     runs = f"{len(rs)}" + (f" ({failed} failed)" if failed else "")
     print(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {runs} | {med(ok, 'seconds', '{:.2f}')} "
-          f"| {med(ok, 'sca', '{:g}')} | {med(ok, 'ipopt', '{:g}')} | {mean_served} | {conv} / {len(rs)} |")
+          f"| {med(ok, 'sca', '{:g}')} | {med(ok, 'ipopt', '{:g}')} | {mean_served} | {conv} / {len(rs)} | {other} |")
 EOF
 printf '==> table written to %s (every run in %s)\n' "$benchdir/solve-table.md" "$runs" >&2
 exit "$status"

@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Draw one sweep's figure (docs/EXPERIMENTS.md) from DIR/results.csv and DIR/experiment.json.
 
-    /usr/bin/python3 scripts/plot_sweep.py DIR [--out OUTDIR] [--report FILE.md]
-    (or: uavrelay plot DIR [--out OUTDIR] [--report FILE.md])
+    /usr/bin/python3 scripts/plot_sweep.py DIR [DIR ...] [--out OUTDIR] [--report FILE.md]
+    (or: uavrelay plot DIR [DIR ...] [--out OUTDIR] [--report FILE.md])
 
 Writes DIR/figures/<figure>.png, DIR/figures/<figure>-summary.csv (mean, 95 % CI, n per point)
-and DIR/figures/<figure>.md (the same as a Markdown table, with what the paper reports); copies
-the PNG to OUTDIR and the Markdown to FILE.md when asked.
+and DIR/figures/<figure>.md (the same as a Markdown table, with what the paper reports) for
+every DIR; copies the PNGs to OUTDIR and writes the Markdown of all DIRs, in order, to FILE.md
+(a results report) when asked.
 
 Line figures: the mean over seeds of the plot's y column at every x, with bars of
 1.96 * std / sqrt(n) (sample std; no bar when n = 1). y is served_percent (served / K * 100),
@@ -263,29 +264,20 @@ def plot_trajectory(experiment, rows, sweep_dir, out_png, plan_script):
     return chosen, seed
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("dir", help="sweep directory (results.csv, experiment.json, runs/)")
-    ap.add_argument("--out", help="also copy the PNG into this directory (e.g. docs/figures)")
-    ap.add_argument("--report", help="also write the Markdown summary to this file")
-    ap.add_argument("--experiment", help="experiment file (default DIR/experiment.json)")
-    ap.add_argument("--plan-script", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot_plan.py"),
-                    help="single-plan plotter for trajectory figures (default scripts/plot_plan.py)")
-    args = ap.parse_args()
-
-    experiment = load_json(args.experiment or os.path.join(args.dir, "experiment.json"))
-    rows = load_rows(os.path.join(args.dir, "results.csv"))
+def plot_dir(sweep_dir, args):
+    experiment = load_json(args.experiment or os.path.join(sweep_dir, "experiment.json"))
+    rows = load_rows(os.path.join(sweep_dir, "results.csv"))
     if not rows:
-        fail(f"{args.dir}/results.csv has no runs", 1)
+        fail(f"{sweep_dir}/results.csv has no runs", 1)
     figure = experiment.get("figure", "figure")
-    fig_dir = os.path.join(args.dir, "figures")
+    fig_dir = os.path.join(sweep_dir, "figures")
     os.makedirs(fig_dir, exist_ok=True)
     out_png = os.path.join(fig_dir, f"{figure}.png")
     md_path = os.path.join(fig_dir, f"{figure}.md")
 
     kind = experiment.get("plot", {}).get("kind", "lines")
     if kind == "trajectory":
-        chosen, seed = plot_trajectory(experiment, rows, args.dir, out_png, args.plan_script)
+        chosen, seed = plot_trajectory(experiment, rows, sweep_dir, out_png, args.plan_script)
         lines = [f"### {experiment.get('title', figure)}", ""]
         if experiment.get("paper"):
             lines += [f"Paper: {experiment['paper']}.", ""]
@@ -304,9 +296,35 @@ def main():
         os.makedirs(args.out, exist_ok=True)
         shutil.copy(out_png, os.path.join(args.out, f"{figure}.png"))
         print(f"copied to {os.path.join(args.out, figure + '.png')}")
+    return figure, text
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("dirs", nargs="+", help="sweep directories (results.csv, experiment.json, runs/)")
+    ap.add_argument("--out", help="also copy the PNGs into this directory (e.g. docs/figures)")
+    ap.add_argument("--report", help="also write the Markdown summaries of all DIRs to this file")
+    ap.add_argument("--experiment", help="experiment file (default DIR/experiment.json; one DIR only)")
+    ap.add_argument("--plan-script", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot_plan.py"),
+                    help="single-plan plotter for trajectory figures (default scripts/plot_plan.py)")
+    args = ap.parse_args()
+    if args.experiment and len(args.dirs) > 1:
+        fail("--experiment works with one DIR only")
+    sections = [plot_dir(d, args) for d in args.dirs]
     if args.report:
+        parts = []
+        if len(sections) > 1:
+            parts.append("## Results\n\nMeans over seeds with 95 % confidence intervals "
+                         "(1.96 std / sqrt(n)); n = seeds counted per point.\n")
+        for figure, text in sections:
+            if args.out:  # link the copied PNG under the section's heading
+                png = os.path.relpath(os.path.abspath(os.path.join(args.out, figure + ".png")),
+                                      os.path.dirname(os.path.abspath(args.report)))
+                heading, _, rest = text.partition("\n")
+                text = f"{heading}\n\n![{figure}]({png})\n{rest}"
+            parts.append(text)
         with open(args.report, "w") as f:
-            f.write(text)
+            f.write("\n".join(parts))
         print(f"wrote {args.report}")
 
 

@@ -85,6 +85,29 @@ TEST(EvaluateValid, DeviceServedWithMarginPasses) {
   for (int n = 0; n < 4; ++n) EXPECT_NEAR(held_mbit[n] * 1e6, e.cache_bits[n], kBitsTol) << n;
 }
 
+TEST(EvaluateValid, RateThresholdIsPartOfServed) {
+  // Uplink a = 1 in slot 1 (2 Mbit/s) and a = 0.25 in slot 2 (0.5 Mbit/s): 2.5 Mbit >= 1 Mbit.
+  Scenario s = unit_rate_scenario(4);
+  s.devices.push_back(unit_device("d1", 1, 1, 2));
+  Plan plan = empty_plan(s, Duplex::FD);
+  set_uplink(plan, 0, 1, 1.0, s.devices[0].power_w);
+  set_uplink(plan, 0, 2, 0.25, s.devices[0].power_w);
+  for (int slot : {3, 4}) set_downlink(plan, 0, slot, 1.0, kUnitDownlinkPowerW);
+  plan.devices[0].served = true;
+  // A threshold of 0.5 Mbit/s is met in both slots (slot 2 exactly: inside the tolerance).
+  s.rate_threshold_bps = 0.5e6;
+  EXPECT_TRUE(evaluate(s, plan).valid);
+  // 0.6 Mbit/s is not met in slot 2: the device is not served and the claim is false.
+  s.rate_threshold_bps = 0.6e6;
+  const Evaluation e = evaluate(s, plan);
+  EXPECT_FALSE(e.devices[0].served);
+  EXPECT_FALSE(e.devices[0].meets_rate_threshold);
+  EXPECT_EQ(2, e.devices[0].first_slot_below_threshold);
+  ASSERT_EQ(1u, e.violations.size());
+  EXPECT_EQ("served-claim", e.violations[0].constraint);
+  EXPECT_EQ(2, e.violations[0].slot);
+}
+
 // ---- Constraint 1: end points and speed ----
 
 TEST(EvaluateTrajectory, StartPointOffBreaksOnlyStartPoint) {

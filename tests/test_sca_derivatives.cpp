@@ -20,6 +20,7 @@ using namespace uavrelay::sca;
 Scenario small_instance(int devices, int slots) {
   Scenario s = uavrelay::testing::default_scenario(slots);
   s.end_m = {350, 100};  // 180 m from the start: reachable in 9 steps of 25 m
+  s.rate_threshold_bps = 0.3e6;  // exercise the (linear) rate-threshold rows too
   const Vec2 spots[] = {{420, 300}, {150, 350}, {260, 120}};
   for (int k = 0; k < devices; ++k)
     s.devices.push_back(uavrelay::testing::make_device("d" + std::to_string(k + 1), spots[k % 3], 8.0 + 3 * k,

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "test_support.hpp"
+#include "uavrelay/channel.hpp"
 #include "uavrelay/evaluate.hpp"
 #include "uavrelay/solve.hpp"
 
@@ -139,6 +140,26 @@ TEST(MaxServed, FullDuplexServesAtLeastAsManyAsHalfDuplexOverSeeds) {
     hd += rh.evaluation.served;
   }
   EXPECT_GE(fd, hd);
+}
+
+TEST(MaxServed, ServedDevicesMeetTheRateThresholdInEveryUplinkSlot) {
+  // Figure 4's r_thresh: with 3 Mbit/s per slot, every served device's uplink planning rate
+  // is at least that in every slot of its window; the evaluator agrees.
+  Scenario s = default_scenario(30);
+  s.rate_threshold_bps = 3e6;
+  s.devices = {make_device("a", {450, 150}, 8, 2, 10), make_device("b", {300, 350}, 8, 4, 12),
+               make_device("c", {100, 100}, 8, 3, 14)};
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const SolveResult r = solve(s, quiet_settings(d));
+    expect_certified(s, r);
+    ASSERT_GT(r.evaluation.served, 0);
+    const PlanRates rates = plan_rates(s, r.plan);
+    for (int k = 0; k < s.num_devices(); ++k) {
+      if (!r.plan.devices[k].served) continue;
+      for (int n = s.devices[k].start_slot; n <= s.devices[k].end_slot; ++n)
+        EXPECT_GE(rates.uplink_bps[k][n - 1], 3e6 * (1 - 1e-9)) << s.devices[k].id << " slot " << n;
+    }
+  }
 }
 
 TEST(MaxServed, BadSettingsAreRejectedWithTheFieldName) {

@@ -36,6 +36,10 @@ struct DeviceEvaluation {
   double downlink_bits = 0;     // rawD_k[N], raw sum over the downlink window (not capped)
   double collected_bits = 0;    // U_k[N] = min(S_k, rawU_k[N])
   double delivered_bits = 0;    // D_k[N] = min(U_k[N], rawD_k[N])
+  // Scenario::rate_threshold_bps met in every uplink slot (always true without a threshold);
+  // else the first slot below it. Part of "served".
+  bool meets_rate_threshold = true;
+  int first_slot_below_threshold = 0;
 };
 
 struct Evaluation {

@@ -42,6 +42,10 @@ struct Scenario {
   double pathloss_exponent = 0;  // alpha
   double rsi = 0;          // phi = rho_RSI * |g_U|^2 (linear)
   double rician_k = 0;     // G, Rician factor (linear); used by simulation only
+  // Minimum per-slot uplink rate of a served device (bit/s), Figure 4's r_thresh: a served
+  // device gets at least this planning rate in every slot of its uplink window (the UAV must
+  // decode it throughout). 0 = no threshold. File: channel.rate_threshold_mbps (optional).
+  double rate_threshold_bps = 0;
   std::vector<Device> devices;
   // Fields a file may carry that are not part of the model (e.g. "generator" provenance);
   // kept verbatim (as JSON text) so that a scenario written back loses nothing.

@@ -216,7 +216,23 @@ void account_device_bits(const Device& device, const std::vector<double>& uplink
 bool is_served(const Device& device, const DeviceEvaluation& result, const Tolerance& tolerance) {
   const double scale = std::max(device.data_bits, kMinBitsScale);
   return !tolerance.exceeds(device.data_bits, result.uplink_bits, scale) &&
-         !tolerance.exceeds(device.data_bits, result.downlink_bits, scale);
+         !tolerance.exceeds(device.data_bits, result.downlink_bits, scale) && result.meets_rate_threshold;
+}
+
+// Figure 4's r_thresh (Scenario::rate_threshold_bps): a served device needs at least that
+// planning rate in every slot of its uplink window (relative tolerance on the threshold).
+bool meets_rate_threshold(const Scenario& scenario, int k, const std::vector<double>& uplink_bps,
+                          const Tolerance& tolerance, int& worst_slot) {
+  worst_slot = 0;
+  if (scenario.rate_threshold_bps <= 0) return true;
+  const Device& d = scenario.devices[k];
+  for (int n = d.start_slot; n <= d.end_slot; ++n) {
+    if (tolerance.exceeds(scenario.rate_threshold_bps, uplink_bps[n - 1], scenario.rate_threshold_bps)) {
+      worst_slot = n;
+      return false;
+    }
+  }
+  return true;
 }
 
 void check_cache(const Scenario& scenario, const std::vector<double>& cache_bits, const Tolerance& tolerance,
@@ -235,6 +251,12 @@ void check_claim(const Device& device, const DeviceEvaluation& result, Violation
   if (result.claimed_served == result.served) return;
   if (result.claimed_served) {
     const double shortfall = device.data_bits - std::min(result.uplink_bits, result.downlink_bits);
+    if (!result.meets_rate_threshold) {
+      log.add("served-claim", result.first_slot_below_threshold, device.id, 0.0,
+              format("device %s is declared served but its uplink rate in slot %d is below the rate threshold",
+                     device.id.c_str(), result.first_slot_below_threshold));
+      return;
+    }
     log.add("served-claim", 0, device.id, shortfall,
             format("device %s is declared served but is not: uplink %.9g Mbit, downlink %.9g Mbit of S = %.9g Mbit",
                    device.id.c_str(), mbit(result.uplink_bits), mbit(result.downlink_bits), mbit(device.data_bits)));
@@ -276,6 +298,10 @@ Evaluation evaluate(const Scenario& scenario, const Plan& plan, const Evaluation
     result.claimed_served = plan.devices[k].served;
     account_device_bits(device, rates.uplink_bps[k], rates.downlink_bps[k], scenario.slot_s, result,
                         evaluation.cache_bits);
+    int slot_below = 0;
+    result.meets_rate_threshold = meets_rate_threshold(scenario, static_cast<int>(k), rates.uplink_bps[k], tolerance,
+                                                       slot_below);
+    result.first_slot_below_threshold = slot_below;
     result.served = is_served(device, result, tolerance);
     if (result.served) {
       ++evaluation.served;

@@ -45,6 +45,7 @@ struct GeneratorParams {
   double ref_gain_db = -30;
   double rsi_db = -80;
   double rician_k_db = 10;
+  double rate_threshold_mbps = 0;  // Figure 4's r_thresh (0 = none)
   // Unset: from the area rule GW (0, x), q_I (x, x - 300), q_F (300, 0).
   std::optional<double> gateway_x, gateway_y, start_x, start_y, end_x, end_y;
   std::optional<std::string> name;  // unset: "<preset>-seed<S>"
@@ -66,9 +67,10 @@ const std::vector<Preset>& presets() {
          p.uav_power_dbm = 19;
        }},
       // Fig. 4 sweeps C and a rate threshold that is not a scenario parameter: defaults.
-      {"fig4", [](GeneratorParams&) {}},
-      // Fig. 5 sweeps C with curves per P_U; 20 dBm is the curve the paper names.
-      {"fig5", [](GeneratorParams& p) { p.uav_power_dbm = 20; }},
+      // Fig. 4: curves r_thresh 0.5 and 1.2 (Mbit/s per uplink slot, docs/ALGORITHM.md).
+      {"fig4", [](GeneratorParams& p) { p.rate_threshold_mbps = 0.5; }},
+      // Fig. 5 sweeps C with curves per P_U; 20 dBm is the curve the paper names; r_thresh 0.5.
+      {"fig5", [](GeneratorParams& p) { p.uav_power_dbm = 20; p.rate_threshold_mbps = 0.5; }},
       {"fig6",
        [](GeneratorParams& p) {
          p.slots = 80;
@@ -152,6 +154,8 @@ const std::vector<KeySpec>& key_specs() {
       {"ref_gain_db", "channel gain at 1 m omega_0 (dB)", ValueKind::Finite, [](P& p, double v) { p.ref_gain_db = v; }},
       {"rsi_db", "residual self-interference rho_RSI (dB)", ValueKind::Finite, [](P& p, double v) { p.rsi_db = v; }},
       {"rician_k_db", "Rician factor G for simulation (dB)", ValueKind::Finite, [](P& p, double v) { p.rician_k_db = v; }},
+      {"rate_threshold_mbps", "minimum uplink rate of a served device in every slot of its window (Mbit/s)",
+       ValueKind::NonNegative, [](P& p, double v) { p.rate_threshold_mbps = v; }},
       {"gateway_x", "gateway x (m), instead of the area rule's 0", ValueKind::Finite, [](P& p, double v) { p.gateway_x = v; }},
       {"gateway_y", "gateway y (m), instead of the area rule's x", ValueKind::Finite, [](P& p, double v) { p.gateway_y = v; }},
       {"start_x", "UAV start x (m), instead of the area rule's x", ValueKind::Finite, [](P& p, double v) { p.start_x = v; }},
@@ -317,6 +321,7 @@ Scenario generate_scenario(const GeneratorRequest& request) {
   s.pathloss_exponent = p.pathloss_exponent;
   s.rsi = db_to_linear(p.rsi_db);
   s.rician_k = db_to_linear(p.rician_k_db);
+  s.rate_threshold_bps = p.rate_threshold_mbps * 1e6;
 
   // Draw order, fixed: per device x, y, data, start, end (and a second end only if the
   // first fell before the start).

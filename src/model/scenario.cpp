@@ -86,6 +86,7 @@ std::vector<InputProblem> validate(const Scenario& s) {
   // 0 is allowed for both (perfect cancellation, Rayleigh fading): files write it as null.
   check.non_negative("channel.rsi_db", s.rsi, s.rsi, " (linear)");
   check.non_negative("channel.rician_k_db", s.rician_k, s.rician_k, " (linear)");
+  check.non_negative("channel.rate_threshold_mbps", s.rate_threshold_bps, s.rate_threshold_bps / 1e6);
 
   // The UAV must be able to fly from q_I to q_F in N - 1 slots at speed V.
   if (slots_ok && slot_s_ok && speed_ok && start_ok && end_ok) {

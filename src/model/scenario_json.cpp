@@ -81,6 +81,10 @@ void read_channel(FieldReader& reader, const Json& root, Scenario& s) {
   s.pathloss_exponent = number_or_missing(reader.number_member(*channel, path, "pathloss_exponent", true));
   s.rsi = db_or_zero_linear(reader, *channel, path, "rsi_db", kDefaultRsiDb);
   s.rician_k = db_or_zero_linear(reader, *channel, path, "rician_k_db", kDefaultRicianKDb);
+  if (reader.member(*channel, path, "rate_threshold_mbps", false)) {
+    const auto threshold = reader.number_member(*channel, path, "rate_threshold_mbps", true);
+    s.rate_threshold_bps = threshold ? *threshold * 1e6 : kMissing;
+  }
 }
 
 Device read_device(FieldReader& reader, const Json& entry, const std::string& path) {
@@ -184,6 +188,7 @@ std::string scenario_to_json_text(const Scenario& s) {
   channel["pathloss_exponent"] = s.pathloss_exponent;
   channel["rsi_db"] = db_or_null(s.rsi);
   channel["rician_k_db"] = db_or_null(s.rician_k);
+  if (s.rate_threshold_bps != 0) channel["rate_threshold_mbps"] = converted(s.rate_threshold_bps / 1e6);
   root["channel"] = std::move(channel);
 
   Json devices = Json::array();

@@ -59,6 +59,7 @@ ScaledProblem make_scaled_problem(const Scenario& s, Duplex duplex) {
   }
   p.downlink_snr_gain = planning_gain * s.uav_power_w / h_alpha_noise;
   p.interference_gain = duplex == Duplex::FD ? s.rsi * s.uav_power_w / s.noise_w : 0.0;
+  p.rate_threshold_mbps = s.rate_threshold_bps / 1e6;
   return p;
 }
 
@@ -481,6 +482,17 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
       sink.jacobian(row, served_var, need);
       for (int n = 0; n < N; ++n) if (downlink_[k][n].r >= 0) sink.jacobian(row, downlink_[k][n].r, -d);
       end_row(0, "served");
+      // Figure 4's threshold: lambda_k r_thresh (1 + margin) <= r1[k][n] in every uplink slot.
+      if (p.rate_threshold_mbps > 0) {
+        const double floor_rate = p.rate_threshold_mbps * (1.0 + spec_.served_margin);
+        for (int n = 0; n < N; ++n) {
+          if (uplink_[k][n].r < 0) continue;
+          sink.value(row, floor_rate * x[served_var] - x[uplink_[k][n].r]);
+          sink.jacobian(row, served_var, floor_rate);
+          sink.jacobian(row, uplink_[k][n].r, -1.0);
+          end_row(0, "rate-threshold");
+        }
+      }
     }
   }
   // (P13:g), safe form of MODEL.md: held[n] = sum_k X_k[n] - Y_k[n-1] <= C. With Y_k <= X_k

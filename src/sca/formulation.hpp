@@ -34,6 +34,7 @@ struct ScaledProblem {
   std::vector<double> uplink_snr_gain;  // e^-gamma w0 P_k / (H^alpha sigma^2): uplink snr = g/(zeta tau)
   double downlink_snr_gain = 0;   // e^-gamma w0 P_U / (H^alpha sigma^2): downlink snr = g p~ / zeta
   double interference_gain = 0;   // phi P_U / sigma^2 (FD), 0 (HD): tau = 1 + g * sum p~
+  double rate_threshold_mbps = 0; // Figure 4's r_thresh: served => r1 >= this in every uplink slot
   std::vector<Windows> windows;   // per device, 1-based slots
   bool in_uplink(int k, int n0) const { return windows[k].in_uplink(n0 + 1); }
   bool in_downlink(int k, int n0) const { return windows[k].in_downlink(n0 + 1); }

@@ -157,7 +157,11 @@ class Engine {
         for (int n = 0; n < N; ++n) x.r2[k][n] *= collected / std::max(delivered, 1e-300);
         delivered = collected;
       }
-      const double supported = delivered / (p.data_mbit[k] * (1.0 + spec.served_margin));
+      double supported = delivered / (p.data_mbit[k] * (1.0 + spec.served_margin));
+      if (p.rate_threshold_mbps > 0)
+        for (int n = 0; n < N; ++n)
+          if (p.in_uplink(k, n))
+            supported = std::min(supported, x.r1[k][n] / (p.rate_threshold_mbps * (1.0 + spec.served_margin)));
       x.lambda[k] = std::clamp(std::min(x.lambda[k], supported), 0.0, 1.0);
       if (spec.ratio_set.size() == static_cast<std::size_t>(K) && spec.ratio_set[k])
         worst_ratio = std::min(worst_ratio, supported);
