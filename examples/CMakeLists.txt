@@ -1,2 +1,4 @@
 add_executable(example_evaluate example_evaluate.cpp)
 target_link_libraries(example_evaluate PRIVATE uavrelay::uavrelay)
+add_executable(equal_share_floor equal_share_floor.cpp)
+target_link_libraries(equal_share_floor PRIVATE uavrelay::uavrelay)

@@ -80,6 +80,10 @@ struct Settings {
   int ipopt_print_level = 0;
   // Ipopt's barrier update: "monotone" (Fiacco-McCormick) or "adaptive".
   std::string ipopt_mu_strategy = "monotone";
+  // Ipopt's bound_push and bound_frac: how far the start is pushed inside its bounds. The
+  // expansion point is a good start; Ipopt's 1e-2 pushes it away (measured: 912 -> 413 Ipopt
+  // iterations over three K 20 starts, docs/ALGORITHM.md).
+  double ipopt_bound_push = 1e-4;
 
   // Every problem found, as "field: message" (empty = valid).
   std::vector<std::string> validate() const;

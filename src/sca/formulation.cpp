@@ -451,9 +451,10 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
       end_row(1.0 - 1e-6, "speed");
     }
   }
-  // Per device: Y_k = delta sum r2 <= X_k = delta sum r1 (deliver no more than collected);
-  // u_k <= Y_k; served (P13:e). Collecting more than S_k is allowed but useless: it costs
-  // cache in the model and earns nothing.
+  // Per device: X_k = delta sum r1 <= S_k (1 + cap): collecting more than S_k is useless, and
+  // the bound keeps Ipopt from wandering (without it, 53 -> 320 Ipopt iterations on the
+  // Fig. 3 start); the cap leaves room above the served level S_k (1 + margin).
+  // Y_k = delta sum r2 <= X_k (deliver no more than collected); u_k <= Y_k; served (P13:e).
   const double d = p.slot_s;
   for (int k = 0; k < K; ++k) {
     if (!spec_.active[k]) continue;
@@ -462,6 +463,9 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
       if (uplink_[k][n].r >= 0) collected += d * x[uplink_[k][n].r];
       if (downlink_[k][n].r >= 0) delivered += d * x[downlink_[k][n].r];
     }
+    sink.value(row, collected);
+    for (int n = 0; n < N; ++n) if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, d);
+    end_row(p.data_mbit[k] * (1.0 + spec_.collect_cap_margin), "collect-cap");
     sink.value(row, delivered - collected);
     for (int n = 0; n < N; ++n) {
       if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, -d);

@@ -83,6 +83,7 @@ struct SubproblemSpec {
   bool balanced_product_split = true;
   bool running_sum_cache = true;
   double served_margin = 1e-5;
+  double collect_cap_margin = 1e-2;  // X_k <= S_k (1 + this)
   double min_served = 0;            // ThroughputPenalized: sum lambda >= this
   double throughput_scale = 1;      // objective divides delivered Mbit by this
   std::vector<bool> ratio_set;      // MinRatio: devices that must be served

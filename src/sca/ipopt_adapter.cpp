@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <map>
+#include <string>
 
 namespace uavrelay::sca {
 
@@ -276,11 +277,33 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
     opt.SetStringValue("linear_solver", "mumps");
     if (std::getenv("UAVRELAY_IPOPT_TIMING")) opt.SetStringValue("print_timing_statistics", "yes");
     opt.SetStringValue("mu_strategy", options.mu_strategy);
+    opt.SetNumericValue("bound_push", options.bound_push);
+    opt.SetNumericValue("bound_frac", options.bound_push);
     if (options.warm_start && warm != nullptr) {
       opt.SetStringValue("warm_start_init_point", "yes");
       opt.SetNumericValue("warm_start_bound_push", 1e-6);
       opt.SetNumericValue("warm_start_mult_bound_push", 1e-6);
       opt.SetNumericValue("mu_init", 1e-4);
+    }
+    // UAVRELAY_IPOPT_OPTIONS="name=value,name=value": extra Ipopt options, for experiments.
+    if (const char* extra = std::getenv("UAVRELAY_IPOPT_OPTIONS")) {
+      std::string all = extra;
+      std::size_t pos = 0;
+      while (pos < all.size()) {
+        std::size_t comma = all.find(',', pos);
+        if (comma == std::string::npos) comma = all.size();
+        const std::string item = all.substr(pos, comma - pos);
+        pos = comma + 1;
+        const std::size_t eq = item.find('=');
+        if (eq == std::string::npos) continue;
+        const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+        char* end = nullptr;
+        const long as_int = std::strtol(value.c_str(), &end, 10);
+        if (end && *end == '\0' && !value.empty()) { opt.SetIntegerValue(name, static_cast<int>(as_int)); continue; }
+        const double as_double = std::strtod(value.c_str(), &end);
+        if (end && *end == '\0' && !value.empty()) { opt.SetNumericValue(name, as_double); continue; }
+        opt.SetStringValue(name, value);
+      }
     }
     // Initialize("") so that a stray ipopt.opt in the working directory is never read.
     if (app->Initialize("") != Ipopt::Solve_Succeeded) {

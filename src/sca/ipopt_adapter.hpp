@@ -16,6 +16,7 @@ struct IpoptOptions {
   int print_level = 0;
   bool warm_start = false;
   std::string mu_strategy = "monotone";
+  double bound_push = 1e-4;  // bound_push and bound_frac
 };
 
 // A primal-dual point to start from (warm start); sizes must match the subproblem.

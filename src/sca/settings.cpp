@@ -66,6 +66,8 @@ std::vector<std::string> Settings::validate() const {
   need(certify_add_attempts >= 0, "certify_add_attempts", "must be >= 0", certify_add_attempts);
   need(std::isfinite(ipopt_tolerance) && ipopt_tolerance > 0 && ipopt_tolerance < 1e-3, "ipopt_tolerance",
        "must be in (0, 1e-3)", ipopt_tolerance);
+  need(std::isfinite(ipopt_bound_push) && ipopt_bound_push > 0 && ipopt_bound_push <= 0.5, "ipopt_bound_push",
+       "must be in (0, 0.5]", ipopt_bound_push);
   need(ipopt_max_iterations >= 1, "ipopt_max_iterations", "must be >= 1", ipopt_max_iterations);
   need(ipopt_print_level >= 0 && ipopt_print_level <= 12, "ipopt_print_level", "must be in 0..12", ipopt_print_level);
   need(min_served >= -1, "min_served", "must be >= 0, or -1 for the max-served count", min_served);
@@ -135,6 +137,7 @@ const std::map<std::string, Setter>& setters() {
            throw InputError({{"ipopt_mu_strategy", "must be monotone or adaptive, got \"" + v + "\""}});
          s.ipopt_mu_strategy = v;
        }},
+      {"ipopt_bound_push", [](Settings& s, const std::string& v) { s.ipopt_bound_push = parse_double("ipopt_bound_push", v); }},
       {"ipopt_print_level", [](Settings& s, const std::string& v) { s.ipopt_print_level = parse_int("ipopt_print_level", v); }},
   };
   return table;

@@ -153,6 +153,11 @@ class Engine {
         collected += p.slot_s * x.r1[k][n];
         delivered += p.slot_s * x.r2[k][n];
       }
+      const double cap = p.data_mbit[k] * (1.0 + spec.collect_cap_margin);
+      if (collected > cap) {
+        for (int n = 0; n < N; ++n) x.r1[k][n] *= cap / collected;
+        collected = cap;
+      }
       if (delivered > collected) {
         for (int n = 0; n < N; ++n) x.r2[k][n] *= collected / std::max(delivered, 1e-300);
         delivered = collected;
@@ -213,6 +218,7 @@ class Engine {
     options.print_level = settings_.ipopt_print_level;
     options.warm_start = settings_.warm_start;
     options.mu_strategy = settings_.ipopt_mu_strategy;
+    options.bound_push = settings_.ipopt_bound_push;
     if (settings_.time_limit_s > 0) options.max_cpu_s = std::max(0.01, settings_.time_limit_s - elapsed());
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
