@@ -67,67 +67,9 @@ if [ "$micro" != 0 ]; then
   done
 fi
 
-# ---- Solve-time table ----
-count_words() { set -- $1; echo $#; }
-total=$(( $(count_words "$sizes") * $(count_words "$duplexes") * $(count_words "$methods") *
-          $(count_words "$objectives") * seeds ))
-results=$benchdir/solve-runs.tsv
-printf 'K\tN\tduplex\tmethod\tobjective\tseed\texit\tstatus\tserved\tK_total\tseconds\tsca\tipopt\n' > "$results"
-printf '==> solve-time table: %d solves (%s seed(s) per row)\n' "$total" "$seeds" >&2
-
-# The value after the label of one summary line, e.g. `field "$out" served` -> "3 / 3".
-field() { printf '%s\n' "$1" | awk -v key="$2" '
-  { label = substr($0, 1, 22); sub(/ +$/, "", label) }
-  label == key && !done { v = substr($0, 23); sub(/^ +/, "", v); print v; done = 1 }'; }
-
-i=0
-bench_start=$(date +%s)
-for size in $sizes; do
-  k=${size%x*}
-  n=${size#*x}
-  start_max=$(( (15 * n + 35) / 70 ))
-  end_min=$(( (25 * n + 35) / 70 ))
-  end_max=$(( (50 * n + 35) / 70 ))
-  for seed in $(seq 1 "$seeds"); do
-    scenario=$runs/K${k}-N${n}-seed${seed}.scenario.json
-    "$cli" generate --preset paper-default --seed "$seed" --set K="$k" --set N="$n" \
-      --set start_max="$start_max" --set end_min="$end_min" --set end_max="$end_max" \
-      --set name="bench-K${k}-N${n}-seed${seed}" -o "$scenario" || fail "generate K=$k N=$n seed $seed failed"
-    for objective in $objectives; do
-      for method in $methods; do
-        for duplex in $duplexes; do
-          i=$((i + 1))
-          tag=K${k}-N${n}-${duplex}-${method}-${objective}-seed${seed}
-          t0=$(date +%s.%N)
-          set +e
-          out=$("$cli" solve "$scenario" --quiet --duplex "$duplex" --method "$method" --objective "$objective" \
-                  --time-limit "$time_limit" -o "$runs/$tag.plan.json" --log "$runs/$tag.iterations.csv" 2> "$runs/$tag.stderr.txt")
-          code=$?
-          set -e
-          t1=$(date +%s.%N)
-          printf '%s\n' "$out" > "$runs/$tag.summary.txt"
-          st=$(field "$out" status); st=${st:-none}
-          served=$(field "$out" served)                  # "a / b"
-          served_a=${served%% /*}; served_b=${served##*/ }
-          iters=$(field "$out" iterations)               # "N SCA, M Ipopt"
-          sca=$(printf '%s\n' "$iters" | awk '{ print $1 }')
-          ipopt=$(printf '%s\n' "$iters" | awk '{ print $3 }')
-          secs=$(field "$out" time); secs=${secs%% s}    # "X s"
-          [ "$code" -eq 0 ] || status=1
-          printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$k" "$n" "$duplex" "$method" "$objective" \
-            "$seed" "$code" "$st" "${served_a:-}" "${served_b:-$k}" "${secs:-}" "${sca:-}" "${ipopt:-}" >> "$results"
-          awk -v i="$i" -v t="$total" -v tag="$tag" -v a="$t0" -v b="$t1" -v st="$st" -v sv="${served:-?}" \
-              -v code="$code" -v since="$(( $(date +%s) - bench_start ))" 'BEGIN {
-            printf "[%d/%d] %-44s %7.1f s  served %-9s %s%s  (%d s so far)\n", i, t, tag, b - a, sv, st,
-                   code == 0 ? "" : "  EXIT " code, since }' >&2
-        done
-      done
-    done
-  done
-done
-
-# ---- Medians ----
-"$python" - "$results" "$seeds" "$(nproc 2> /dev/null || echo '?')" "$time_limit" <<'EOF' | tee "$benchdir/solve-table.md"
+# ---- Medians (also on an interrupt, from the runs done so far) ----
+write_table() {
+  "$python" - "$results" "$seeds" "$(nproc 2> /dev/null || echo '?')" "$time_limit" <<'EOF' | tee "$benchdir/solve-table.md"
 import csv, statistics, sys, time
 path, seeds, cores, limit = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
 rows = list(csv.DictReader(open(path), delimiter="\t"))
@@ -169,5 +111,69 @@ for key in sorted(groups, key=lambda g: (order[("objective", g[4])], order[("met
     print(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {runs} | {med(ok, 'seconds', '{:.2f}')} "
           f"| {med(ok, 'sca', '{:g}')} | {med(ok, 'ipopt', '{:g}')} | {mean_served} | {conv} / {len(rs)} | {other} |")
 EOF
+}
+
+# ---- Solve-time table ----
+count_words() { set -- $1; echo $#; }
+total=$(( $(count_words "$sizes") * $(count_words "$duplexes") * $(count_words "$methods") *
+          $(count_words "$objectives") * seeds ))
+results=$benchdir/solve-runs.tsv
+printf 'K\tN\tduplex\tmethod\tobjective\tseed\texit\tstatus\tserved\tK_total\tseconds\tsca\tipopt\n' > "$results"
+printf '==> solve-time table: %d solves (%s seed(s) per row)\n' "$total" "$seeds" >&2
+
+# The value after the label of one summary line, e.g. `field "$out" served` -> "3 / 3".
+field() { printf '%s\n' "$1" | awk -v key="$2" '
+  { label = substr($0, 1, 22); sub(/ +$/, "", label) }
+  label == key && !done { v = substr($0, 23); sub(/^ +/, "", v); print v; done = 1 }'; }
+
+i=0
+bench_start=$(date +%s)
+trap 'printf "\nbench.sh: interrupted after %d of %d solves; the table of the runs so far:\n" "$i" "$total" >&2
+      write_table || true; exit 130' INT TERM
+for size in $sizes; do
+  k=${size%x*}
+  n=${size#*x}
+  start_max=$(( (15 * n + 35) / 70 ))
+  end_min=$(( (25 * n + 35) / 70 ))
+  end_max=$(( (50 * n + 35) / 70 ))
+  for seed in $(seq 1 "$seeds"); do
+    scenario=$runs/K${k}-N${n}-seed${seed}.scenario.json
+    "$cli" generate --preset paper-default --seed "$seed" --set K="$k" --set N="$n" \
+      --set start_max="$start_max" --set end_min="$end_min" --set end_max="$end_max" \
+      --set name="bench-K${k}-N${n}-seed${seed}" -o "$scenario" || fail "generate K=$k N=$n seed $seed failed"
+    for objective in $objectives; do
+      for method in $methods; do
+        for duplex in $duplexes; do
+          i=$((i + 1))
+          tag=K${k}-N${n}-${duplex}-${method}-${objective}-seed${seed}
+          t0=$(date +%s.%N)
+          set +e
+          out=$("$cli" solve "$scenario" --quiet --duplex "$duplex" --method "$method" --objective "$objective" \
+                  --time-limit "$time_limit" -o "$runs/$tag.plan.json" --log "$runs/$tag.iterations.csv" 2> "$runs/$tag.stderr.txt")
+          code=$?
+          set -e
+          t1=$(date +%s.%N)
+          printf '%s\n' "$out" > "$runs/$tag.summary.txt"
+          st=$(field "$out" status); st=${st:-no-summary}
+          served=$(field "$out" served)                  # "a / b"
+          served_a=${served%% /*}; served_b=${served##*/ }
+          iters=$(field "$out" iterations)               # "N SCA, M Ipopt"
+          sca=$(printf '%s\n' "$iters" | awk '{ print $1 }')
+          ipopt=$(printf '%s\n' "$iters" | awk '{ print $3 }')
+          secs=$(field "$out" time); secs=${secs%% s}    # "X s"
+          [ "$code" -eq 0 ] || status=1
+          printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$k" "$n" "$duplex" "$method" "$objective" \
+            "$seed" "$code" "$st" "${served_a:-}" "${served_b:-$k}" "${secs:-}" "${sca:-}" "${ipopt:-}" >> "$results"
+          awk -v i="$i" -v t="$total" -v tag="$tag" -v a="$t0" -v b="$t1" -v st="$st" -v sv="${served:-?}" \
+              -v code="$code" -v since="$(( $(date +%s) - bench_start ))" 'BEGIN {
+            printf "[%d/%d] %-44s %7.1f s  served %-9s %s%s  (%d s so far)\n", i, t, tag, b - a, sv, st,
+                   code == 0 ? "" : "  EXIT " code, since }' >&2
+        done
+      done
+    done
+  done
+done
+
+write_table
 printf '==> table written to %s (every run in %s)\n' "$benchdir/solve-table.md" "$runs" >&2
 exit "$status"
