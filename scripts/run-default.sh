@@ -5,7 +5,8 @@
 #   bash scripts/run-default.sh CLI OUTDIR        e.g.  bash scripts/run-default.sh build/uavrelay out
 #
 # Writes to OUTDIR: default-scenario.json, default-{fd,hd}.plan.json,
-# default-{fd,hd}.iterations.csv, default-{fd,hd}.evaluation.json, default-summary.txt and
+# default-{fd,hd}.iterations.csv, default-{fd,hd}.solve.txt (the solve summaries),
+# default-{fd,hd}.evaluation.json, default-summary.txt and
 # default-trajectories.png. Exits non-zero as soon as any step fails.
 # PYTHON (default /usr/bin/python3) must have matplotlib.
 set -euo pipefail
