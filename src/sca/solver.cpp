@@ -48,7 +48,11 @@ class Engine {
   std::vector<IterationRecord>& history() { return history_; }
   int ipopt_iterations() const { return ipopt_iterations_; }
   double elapsed() const { return clock_.seconds(); }
-  bool out_of_time() const { return settings_.time_limit_s > 0 && elapsed() >= settings_.time_limit_s; }
+  // The time limit is shared out between phases (see solve()): each phase stops at its own
+  // deadline, a fraction of the limit, so that certification always has time left.
+  void set_deadline_fraction(double fraction) { deadline_fraction_ = fraction; }
+  double deadline() const { return settings_.time_limit_s * deadline_fraction_; }
+  bool out_of_time() const { return settings_.time_limit_s > 0 && elapsed() >= deadline(); }
 
   // What every subproblem of this solve shares: the method's fixed variables, the variants.
   SubproblemSpec base_spec(const std::vector<bool>& active) const {
@@ -219,7 +223,7 @@ class Engine {
     options.warm_start = settings_.warm_start;
     options.mu_strategy = settings_.ipopt_mu_strategy;
     options.bound_push = settings_.ipopt_bound_push;
-    if (settings_.time_limit_s > 0) options.max_cpu_s = std::max(0.01, settings_.time_limit_s - elapsed());
+    if (settings_.time_limit_s > 0) options.max_cpu_s = std::max(0.01, deadline() - elapsed());
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
     step.solution = solve_subproblem(subproblem, options, warm_fits ? warm : nullptr);
@@ -328,6 +332,7 @@ class Engine {
   Stopwatch clock_;
   std::vector<IterationRecord> history_;
   int ipopt_iterations_ = 0;
+  double deadline_fraction_ = 1.0;
 };
 
 struct Certified {
@@ -634,7 +639,12 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     phase.status = SolveStatus::Converged;
     phase.message = "started from the given plan";
   } else {
+    // Time limit: the max-served SCA gets 60 % of it (40 % when max-throughput follows), its
+    // certification the next 20 %, and the throughput phase and its certification the rest.
+    const bool then_throughput = settings.objective == Objective::MaxThroughput;
+    engine.set_deadline_fraction(then_throughput ? 0.4 : 0.6);
     phase = max_served_loop(engine);
+    engine.set_deadline_fraction(then_throughput ? 0.6 : 1.0);
     served = certify(engine, phase.point, false, notes);
     if (!served.ok) {
       result.status = SolveStatus::CertificationFailed;
@@ -688,7 +698,9 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     finish(result, engine, engine.elapsed());
     return result;
   }
+  engine.set_deadline_fraction(0.85);
   PhaseResult throughput = max_throughput_loop(engine, served.point, required);
+  engine.set_deadline_fraction(1.0);
   std::vector<bool> set = rounded_set(throughput.point, engine.servable());
   if (std::count(set.begin(), set.end(), true) < required) {
     set.assign(scenario.num_devices(), false);
