@@ -146,6 +146,7 @@ for size in $sizes; do
         for duplex in $duplexes; do
           i=$((i + 1))
           tag=K${k}-N${n}-${duplex}-${method}-${objective}-seed${seed}
+          rm -f "$runs/$tag".*   # no stale files of an earlier run
           t0=$(date +%s.%N)
           set +e
           out=$("$cli" solve "$scenario" --quiet --duplex "$duplex" --method "$method" --objective "$objective" \

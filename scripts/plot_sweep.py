@@ -27,6 +27,7 @@ import os
 import shutil
 import subprocess
 import sys
+import textwrap
 
 import matplotlib
 
@@ -183,7 +184,7 @@ def plot_lines(experiment, rows, out_png):
             ax.set_title(f"({chr(ord('a') + pi)}) {panel}")
         ax.legend(fontsize=8, loc=plot.get("legend", "best"))
     n_seeds = len({r["seed"] for r in rows})
-    fig.suptitle(f"{experiment.get('title', experiment.get('figure', ''))}\n"
+    fig.suptitle(f"{textwrap.fill(experiment.get('title', experiment.get('figure', '')), 70)}\n"
                  f"(mean over {n_seeds} seeds, bars: 95 % CI)", fontsize=10)
     fig.tight_layout()
     fig.savefig(out_png, dpi=150)

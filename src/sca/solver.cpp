@@ -441,6 +441,22 @@ Certified certify(Engine& engine, const Iterate& point, bool throughput, std::os
       best.message = "no plan passed the evaluator, even with no device served: " + best.message;
       return best;
     }
+    // Out of time: no more iterations will come, so drop at once every device of the set
+    // that the point does not serve, instead of one per attempt.
+    if (engine.out_of_time()) {
+      int dropped = 0;
+      for (int k = 0; k < K; ++k) {
+        if (!set[k]) continue;
+        if (p.slot_s * sum_slots(reached.r2[k]) < p.data_mbit[k] * (1.0 + settings.served_margin) * kRatioReached) {
+          set[k] = false;
+          ++dropped;
+        }
+      }
+      if (dropped > 0) {
+        notes << "time limit: dropped " << dropped << " devices short of their data; ";
+        continue;
+      }
+    }
     // Drop the weakest device of the set: the smallest share of its data delivered.
     int weakest = -1;
     double weakest_share = std::numeric_limits<double>::infinity();
@@ -597,6 +613,8 @@ std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active)
 }
 
 void finish(SolveResult& result, Engine& engine, double seconds) {
+  while (result.message.size() >= 2 && result.message.compare(result.message.size() - 2, 2, "; ") == 0)
+    result.message.resize(result.message.size() - 2);
   result.history = engine.history();
   result.sca_iterations = static_cast<int>(result.history.size());
   result.ipopt_iterations = engine.ipopt_iterations();
