@@ -152,7 +152,7 @@ TEST(MaxServed, ServedDevicesMeetTheRateThresholdInEveryUplinkSlot) {
   for (Duplex d : {Duplex::FD, Duplex::HD}) {
     const SolveResult r = solve(s, quiet_settings(d));
     expect_certified(s, r);
-    ASSERT_GT(r.evaluation.served, 0);
+    ASSERT_GT(r.evaluation.served, 0) << r.message;
     const PlanRates rates = plan_rates(s, r.plan);
     for (int k = 0; k < s.num_devices(); ++k) {
       if (!r.plan.devices[k].served) continue;

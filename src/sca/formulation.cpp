@@ -33,6 +33,13 @@ double product_split_scale(bool balanced, double a0, double phi0) {
 
 }  // namespace
 
+double collect_cap(const ScaledProblem& p, int k, const SubproblemSpec& spec) {
+  // S_k (1 + cap), or more when the rate threshold alone makes a served device send more.
+  const double threshold_bits = p.rate_threshold_mbps * (1.0 + spec.served_margin) * p.slot_s *
+                                p.windows[k].uplink_length();
+  return std::max(p.data_mbit[k], threshold_bits) * (1.0 + spec.collect_cap_margin);
+}
+
 ScaledProblem make_scaled_problem(const Scenario& s, Duplex duplex) {
   ScaledProblem p;
   p.num_devices = s.num_devices();
@@ -465,7 +472,7 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
     }
     sink.value(row, collected);
     for (int n = 0; n < N; ++n) if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, d);
-    end_row(p.data_mbit[k] * (1.0 + spec_.collect_cap_margin), "collect-cap");
+    end_row(collect_cap(p, k, spec_), "collect-cap");
     sink.value(row, delivered - collected);
     for (int n = 0; n < N; ++n) {
       if (uplink_[k][n].r >= 0) sink.jacobian(row, uplink_[k][n].r, -d);

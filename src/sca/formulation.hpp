@@ -42,6 +42,10 @@ struct ScaledProblem {
 
 ScaledProblem make_scaled_problem(const Scenario& scenario, Duplex duplex);
 
+struct SubproblemSpec;
+// Upper bound on the modeled collected bits X_k (Mbit).
+double collect_cap(const ScaledProblem& problem, int k, const SubproblemSpec& spec);
+
 // An SCA point Psi^(j) (scaled). Arrays are [k][n] over all slots, zero outside windows.
 // The slacks z, t, Phi are not stored: they are re-derived tight from q, a, p (see
 // link_state), which keeps every approximation exact at the expansion point.

@@ -157,7 +157,7 @@ class Engine {
         collected += p.slot_s * x.r1[k][n];
         delivered += p.slot_s * x.r2[k][n];
       }
-      const double cap = p.data_mbit[k] * (1.0 + spec.collect_cap_margin);
+      const double cap = collect_cap(p, k, spec);
       if (collected > cap) {
         for (int n = 0; n < N; ++n) x.r1[k][n] *= cap / collected;
         collected = cap;
