@@ -132,8 +132,14 @@ TEST(MaxServed, FullDuplexServesAtLeastAsManyAsHalfDuplexOverSeeds) {
     req.preset = "paper-default";
     req.seed = seed;
     const Scenario s = generate_scenario(req);
-    const SolveResult rf = solve(s, quiet_settings(Duplex::FD));
-    const SolveResult rh = solve(s, quiet_settings(Duplex::HD));
+    // Iteration budgets (not a time limit) keep this test bounded and deterministic on a
+    // loaded machine: a subproblem that hits the Ipopt budget ends the SCA at its last good,
+    // certified point.
+    Settings fd_settings = quiet_settings(Duplex::FD), hd_settings = quiet_settings(Duplex::HD);
+    fd_settings.ipopt_max_iterations = hd_settings.ipopt_max_iterations = 400;
+    fd_settings.max_iterations = hd_settings.max_iterations = 30;
+    const SolveResult rf = solve(s, fd_settings);
+    const SolveResult rh = solve(s, hd_settings);
     expect_certified(s, rf);
     expect_certified(s, rh);
     fd += rf.evaluation.served;

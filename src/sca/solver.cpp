@@ -227,13 +227,32 @@ class Engine {
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
     step.solution = solve_subproblem(subproblem, options, warm_fits ? warm : nullptr);
+    if (!step.solution.usable() && !out_of_time()) {
+      // Ipopt's iteration count on a subproblem is erratic (docs/ALGORITHM.md): one retry
+      // with the other barrier strategy and Ipopt's default bound push before giving up.
+      IpoptOptions retry = options;
+      retry.mu_strategy = options.mu_strategy == "monotone" ? "adaptive" : "monotone";
+      retry.bound_push = 1e-2;
+      retry.warm_start = false;
+      const int first_iterations = step.solution.iterations;
+      SubproblemSolution second = solve_subproblem(subproblem, retry, nullptr);
+      second.iterations += first_iterations;
+      second.status += " (retry; first: " + step.solution.status + ")";
+      if (second.usable() || second.max_violation < step.solution.max_violation) step.solution = std::move(second);
+    }
     rec.solve_s = watch.seconds() - rec.approximate_s;
     rec.subproblem_status = step.solution.status;
     rec.ipopt_iterations = step.solution.iterations;
     rec.max_violation = step.solution.max_violation;
     ipopt_iterations_ += step.solution.iterations;
-    // Evaluate: the new point, made exact, and its true objective.
-    if (step.solution.usable()) {
+    // Evaluate: the new point, made exact, and its true objective. A subproblem stopped by its
+    // iteration or time budget still gives a usable point when that point is feasible: any
+    // feasible point of the inner approximation is feasible for the true problem, and the
+    // tightening makes it exact (the objective may improve less than at the optimum).
+    const bool feasible_stop = (step.solution.outcome == SubproblemOutcome::IterationLimit ||
+                                step.solution.outcome == SubproblemOutcome::TimeLimit) &&
+                               !step.solution.solution.x.empty() && step.solution.max_violation <= 1e-6;
+    if (step.solution.usable() || feasible_stop) {
       step.next = tighten(subproblem.to_iterate(step.solution.solution.x.data()), spec);
       step.ok = true;
       if (warm != nullptr) *warm = step.solution.solution;
