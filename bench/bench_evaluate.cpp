@@ -8,6 +8,7 @@
 
 #include "uavrelay/evaluate.hpp"
 #include "uavrelay/plan.hpp"
+#include "test_support.hpp"
 #include "uavrelay/scenario.hpp"
 
 namespace {
@@ -17,23 +18,8 @@ using namespace uavrelay;
 // MODEL.md defaults with K devices and N slots; the windows scale with N as in the paper
 // (s_k in [2, 15], e_k in [25, 50] for N = 70).
 Scenario random_scenario(int num_devices, int slots, std::mt19937_64& rng) {
-  Scenario s;
+  Scenario s = testing::default_scenario(slots);
   s.name = "bench";
-  s.slots = slots;
-  s.slot_s = 0.5;
-  s.gateway_m = {0, 500};
-  s.altitude_m = 100;
-  s.max_speed_mps = 50;
-  s.start_m = {500, 200};
-  s.end_m = {300, 0};
-  s.uav_power_w = dbm_to_watt(18);
-  s.cache_bits = 1000e6;
-  s.bandwidth_hz = 20e6;
-  s.noise_w = default_noise_w(20e6);
-  s.ref_gain = db_to_linear(-30);
-  s.pathloss_exponent = 2.4;
-  s.rsi = db_to_linear(-80);
-  s.rician_k = db_to_linear(10);
   std::uniform_real_distribution<double> area(0, 500), data_mbit(10, 70);
   std::uniform_int_distribution<int> start(2, std::max(2, slots * 15 / 70)),
       end(slots * 25 / 70, slots * 50 / 70);

@@ -12,6 +12,7 @@
 
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
+#include "test_support.hpp"
 #include "uavrelay/simulate.hpp"
 
 namespace {
@@ -21,23 +22,8 @@ using namespace uavrelay;
 // MODEL.md defaults with K = 20 devices drawn from a fixed stream (uniform positions in the
 // 500 m square, S_k in [10, 70] Mbit, s_k in [2, 15], e_k in [25, 50]).
 Scenario default_k20_n70_scenario() {
-  Scenario s;
+  Scenario s = testing::default_scenario(70);
   s.name = "bench-k20-n70";
-  s.slots = 70;
-  s.slot_s = 0.5;
-  s.gateway_m = {0, 500};
-  s.altitude_m = 100;
-  s.max_speed_mps = 50;
-  s.start_m = {500, 200};
-  s.end_m = {300, 0};
-  s.uav_power_w = dbm_to_watt(18);
-  s.cache_bits = 1000e6;
-  s.bandwidth_hz = 20e6;
-  s.noise_w = default_noise_w(20e6);
-  s.ref_gain = db_to_linear(-30);
-  s.pathloss_exponent = 2.4;
-  s.rsi = db_to_linear(-80);
-  s.rician_k = db_to_linear(10);
   RandomStream stream(2024, 0);
   auto integer_in = [&](int low, int high) {
     return low + static_cast<int>(stream.uniform_open0() * (high - low + 1) - 1e-12);
