@@ -164,6 +164,93 @@ TEST_P(SubproblemDerivatives, MatchCentralFiniteDifferences) {
   check_derivatives(p, spec, busy_point(p, s));
 }
 
+// Smallest eigenvalue sign test of a small symmetric matrix: true when M + shift I has a
+// Cholesky factor (M is then PSD up to `shift`).
+bool positive_semidefinite(std::vector<std::vector<double>> m, double shift) {
+  const std::size_t n = m.size();
+  for (std::size_t i = 0; i < n; ++i) m[i][i] += shift;
+  for (std::size_t j = 0; j < n; ++j) {
+    double d = m[j][j];
+    for (std::size_t k = 0; k < j; ++k) d -= m[j][k] * m[j][k];
+    if (d <= 0) return false;
+    m[j][j] = std::sqrt(d);
+    for (std::size_t i = j + 1; i < n; ++i) {
+      double v = m[i][j];
+      for (std::size_t k = 0; k < j; ++k) v -= m[i][k] * m[j][k];
+      m[i][j] = v / m[j][j];
+    }
+  }
+  return true;
+}
+
+TEST_P(SubproblemDerivatives, EveryRowIsConvexOnItsFeasibleSide) {
+  // The subproblem is convex: each row g <= u has a PSD Hessian (a row g >= l an NSD one)
+  // wherever Ipopt may go inside the variable bounds. Checked at 20 random points spread over
+  // the bounds (clamped to a box around the expansion point for unbounded variables).
+  const Variant v = GetParam();
+  const Scenario s = small_instance(3, 10);
+  const ScaledProblem p = make_scaled_problem(s, v.duplex);
+  SubproblemSpec spec;
+  spec.goal = v.goal;
+  spec.mu = 2.5;
+  spec.active.assign(3, true);
+  spec.ratio_set.assign(3, true);
+  spec.throughput_weight = v.goal == Goal::MinRatio ? 1.0 : 0.0;
+  spec.min_served = 1;
+  spec.trajectory_fixed = v.trajectory_fixed;
+  spec.resources_fixed = v.resources_fixed;
+  spec.conservative_cache = v.resources_fixed;
+  spec.balanced_product_split = v.balanced;
+  spec.running_sum_cache = v.running_sum;
+  ConvexSubproblem sub(p, spec, busy_point(p, s));
+  std::vector<double> xl, xu, gl, gu;
+  sub.bounds(xl, xu, gl, gu);
+  struct HessianRows : Sink {
+    std::map<int, std::map<std::pair<int, int>, double>> hess;  // row -> (i, j) -> value
+    std::vector<double> lower, upper;
+    void hessian(int row, int i, int j, double v) override { hess[row][{i, j}] += v; }
+    void row_bounds(int row, double l, double u, const char*) override {
+      if (row >= static_cast<int>(lower.size())) { lower.resize(row + 1); upper.resize(row + 1); }
+      lower[row] = l;
+      upper[row] = u;
+    }
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> x = sub.starting_point();
+    for (int i = 0; i < sub.num_variables(); ++i) {
+      const double lo = xl[i] > -1e19 ? xl[i] : x[i] - 5.0 * std::max(1.0, std::abs(x[i]));
+      const double hi = xu[i] < 1e19 ? xu[i] : x[i] + 5.0 * std::max(1.0, std::abs(x[i]));
+      // Strictly inside: square roots and powers need zeta, p > their lower bounds.
+      x[i] = lo + (hi - lo) * (0.001 + 0.998 * unit(rng));
+    }
+    HessianRows h;
+    sub.traverse(x.data(), h);
+    for (const auto& [row, entries] : h.hess) {
+      std::map<int, int> local;
+      for (const auto& [ij, val] : entries) { local.emplace(ij.first, 0); local.emplace(ij.second, 0); }
+      int next = 0;
+      for (auto& [var, idx] : local) idx = next++;
+      std::vector<std::vector<double>> m(next, std::vector<double>(next, 0.0));
+      double scale = 0;
+      for (const auto& [ij, val] : entries) {
+        m[local[ij.first]][local[ij.second]] = val;
+        m[local[ij.second]][local[ij.first]] = val;
+        scale = std::max(scale, std::abs(val));
+      }
+      const bool upper_only = h.upper[row] < 1e19 && h.lower[row] <= -1e19;
+      const bool lower_only = h.lower[row] > -1e19 && h.upper[row] >= 1e19;
+      ASSERT_TRUE(upper_only || lower_only) << sub.row_name(row) << ": a nonlinear row must be one-sided";
+      if (lower_only)
+        for (auto& r : m) for (double& e : r) e = -e;
+      // 1e-9 relative shift: rounding in Hessian entries of size `scale`.
+      EXPECT_TRUE(positive_semidefinite(m, 1e-9 * std::max(1.0, scale)))
+          << sub.row_name(row) << " is not convex on its feasible side (trial " << trial << ")";
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Variants, SubproblemDerivatives,
     ::testing::Values(Variant{"fd_served", Duplex::FD, Goal::ServedPenalized, false, false, true, true},

@@ -71,6 +71,14 @@ struct Settings {
   // The cache bound (P13:g), safe form of MODEL.md, via running-sum variables (one sparse
   // equality per slot) instead of one dense inequality per slot. Same feasible set.
   bool running_sum_cache = true;
+  // Give the trajectory a box (the hull of start, end, gateway and devices) and zeta, tau,
+  // Phi and the rates the bounds they can never exceed. Cuts off no optimal plan; gives Ipopt
+  // a compact region. false = the reference (those variables free above).
+  bool implied_bounds = true;
+  // Hand Ipopt the Lagrangian Hessian without the terms of rows whose current multiplier has
+  // the wrong sign, so that it stays PSD (exact at the solution; the subproblem is convex).
+  // false = the exact Hessian at every Ipopt iterate.
+  bool convexified_hessian = true;
   // Start each Ipopt solve from the previous subproblem's primal-dual solution.
   bool warm_start = false;
 
@@ -84,6 +92,13 @@ struct Settings {
   // expansion point is a good start; Ipopt's 1e-2 pushes it away (measured: 912 -> 413 Ipopt
   // iterations over three K 20 starts, docs/ALGORITHM.md).
   double ipopt_bound_push = 1e-4;
+  // Ipopt's max_hessian_perturbation: the largest delta_w its inertia correction may add to
+  // the Hessian. The subproblem is convex (tested row by row), so a wrong inertia is MUMPS
+  // misjudging a near-singular KKT matrix; Ipopt's default 1e20 then escalates delta_w to
+  // 1e5 and decays it by 1/3 per iteration, which stalls it for hundreds of iterations
+  // (measured: K 20 first subproblems 67-249 -> 31-45 Ipopt iterations, docs/ALGORITHM.md).
+  // Above the cap Ipopt takes its emergency step instead. 1e20 = Ipopt's default.
+  double ipopt_max_hessian_perturbation = 1e-2;
 
   // Every problem found, as "field: message" (empty = valid).
   std::vector<std::string> validate() const;

@@ -128,6 +128,29 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
   const LinkState st = link_state(p, point);
   lambda0_ = point.lambda;
 
+  // Implied bounds (spec_.implied_bounds): bounds that cut off no optimal plan but give every
+  // variable a barrier term, so that Ipopt's steps stay in a compact region (measured in
+  // docs/ALGORITHM.md). The box holds the start, the end, the gateway, every device and the
+  // expansion point: projecting a trajectory onto a box that contains every node shortens
+  // every link and no step, so some optimal trajectory lies inside it.
+  const bool implied = spec_.implied_bounds;
+  Vec2 box_low = p.start, box_high = p.start;
+  auto widen = [&](Vec2 v) {
+    box_low = {std::min(box_low.x, v.x), std::min(box_low.y, v.y)};
+    box_high = {std::max(box_high.x, v.x), std::max(box_high.y, v.y)};
+  };
+  widen(p.end);
+  widen(p.gateway);
+  for (const Vec2& w : p.devices) widen(w);
+  for (const Vec2& q : point.q) widen(q);
+  const double half_alpha = p.pathloss_exponent / 2.0;
+  // Largest zeta = (1 + |q~ - w~|^2)^(alpha/2) for q in the box: the farthest corner.
+  auto zeta_max = [&](Vec2 w) {
+    const double dx = std::max(std::abs(box_low.x - w.x), std::abs(box_high.x - w.x));
+    const double dy = std::max(std::abs(box_low.y - w.y), std::abs(box_high.y - w.y));
+    return implied ? std::pow(1.0 + dx * dx + dy * dy, half_alpha) * (1.0 + 1e-6) : kInf;
+  };
+
   // Trajectory: endpoints (P1:j) fixed; the whole line fixed for BFD1/BHD1.
   q_x_.assign(N, -1);
   q_y_.assign(N, -1);
@@ -136,8 +159,10 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
     if (n == 0) q = p.start;
     if (n == N - 1) q = p.end;
     const bool fixed = spec_.trajectory_fixed || n == 0 || n == N - 1;
-    q_x_[n] = add_variable(fixed ? q.x : -kInf, fixed ? q.x : kInf, q.x);
-    q_y_[n] = add_variable(fixed ? q.y : -kInf, fixed ? q.y : kInf, q.y);
+    const Vec2 low = implied ? box_low : Vec2{-kInf, -kInf};
+    const Vec2 high = implied ? box_high : Vec2{kInf, kInf};
+    q_x_[n] = add_variable(fixed ? q.x : low.x, fixed ? q.x : high.x, q.x);
+    q_y_[n] = add_variable(fixed ? q.y : low.y, fixed ? q.y : high.y, q.y);
   }
 
   std::vector<bool> any_uplink(N, false), any_downlink(N, false);
@@ -151,9 +176,10 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
   zeta_downlink_.assign(N, -1);
   tau_.assign(N, -1);
   for (int n = 0; n < N; ++n) {
-    if (any_downlink[n]) zeta_downlink_[n] = add_variable(1.0, kInf, st.zeta_downlink[n]);
+    if (any_downlink[n]) zeta_downlink_[n] = add_variable(1.0, zeta_max(p.gateway), st.zeta_downlink[n]);
+    // tau <= 1 + g * sum p~ <= 1 + g by (P1:m).
     if (p.duplex == Duplex::FD && any_uplink[n] && any_downlink[n] && p.interference_gain > 0)
-      tau_[n] = add_variable(1.0, kInf, st.tau[n]);
+      tau_[n] = add_variable(1.0, implied ? (1.0 + p.interference_gain) * (1.0 + 1e-6) : kInf, st.tau[n]);
   }
 
   uplink_.assign(K, std::vector<UplinkVars>(N));
@@ -167,9 +193,11 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
         UplinkVars& v = uplink_[k][n];
         const double a0 = point.a1[k][n];
         v.a = spec_.resources_fixed ? add_variable(a0, a0, a0) : add_variable(0.0, 1.0, a0);
-        v.zeta = add_variable(1.0, kInf, st.zeta_uplink[k][n]);
-        v.phi = add_variable(-kInf, kInf, st.phi_uplink[k][n]);
-        v.r = add_variable(0.0, kInf, point.r1[k][n]);
+        v.zeta = add_variable(1.0, zeta_max(p.devices[k]), st.zeta_uplink[k][n]);
+        // 0 <= Phi1 <= its value at zeta = tau = 1 (no link is better); r1 <= a1 Phi1 <= that.
+        const double phi_max = p.bandwidth_mhz * std::log2(1.0 + p.uplink_snr_gain[k]) * (1.0 + 1e-6);
+        v.phi = add_variable(implied ? 0.0 : -kInf, implied ? phi_max : kInf, st.phi_uplink[k][n]);
+        v.r = add_variable(0.0, implied ? phi_max : kInf, point.r1[k][n]);
         const double phi0 = st.phi_uplink[k][n];
         uplink_expansion_[k][n] = {st.zeta_uplink[k][n], st.tau[n], phi0, a0,
                                    product_split_scale(spec_.balanced_product_split, a0, phi0)};
@@ -183,8 +211,10 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
         const double s0 = std::sqrt(point.p2[k][n]);
         v.a = spec_.resources_fixed ? add_variable(a0, a0, a0) : add_variable(0.0, 1.0, a0);
         v.p = spec_.resources_fixed ? add_variable(s0, s0, s0) : add_variable(0.0, 1.0, s0);
-        v.phi = add_variable(-kInf, kInf, st.phi_downlink[k][n]);
-        v.r = add_variable(0.0, kInf, point.r2[k][n]);
+        // 0 <= Phi2 <= its value at zeta = 1, p~ = 1; r2 <= a2 Phi2 <= that.
+        const double phi_max = p.bandwidth_mhz * std::log2(1.0 + p.downlink_snr_gain) * (1.0 + 1e-6);
+        v.phi = add_variable(implied ? 0.0 : -kInf, implied ? phi_max : kInf, st.phi_downlink[k][n]);
+        v.r = add_variable(0.0, implied ? phi_max : kInf, point.r2[k][n]);
         const double phi0 = st.phi_downlink[k][n];
         downlink_expansion_[k][n] = {p0, st.zeta_downlink[n], phi0, a0,
                                      product_split_scale(spec_.balanced_product_split, a0, phi0)};

@@ -86,6 +86,7 @@ struct SubproblemSpec {
   bool conservative_cache = false;
   bool balanced_product_split = true;
   bool running_sum_cache = true;
+  bool implied_bounds = true;       // bounds on q, zeta, tau, Phi, r that cut off no optimum
   double served_margin = 1e-5;
   double collect_cap_margin = 1e-2;  // X_k <= S_k (1 + this)
   double min_served = 0;            // ThroughputPenalized: sum lambda >= this

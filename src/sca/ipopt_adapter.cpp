@@ -41,8 +41,9 @@ SparseStructure collect_structure(const ConvexSubproblem& sub, bool hessian) {
 
 class SubproblemTnlp : public Ipopt::TNLP {
  public:
-  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm)
-      : sub_(sub), warm_(warm), jac_(collect_structure(sub, false)), hess_(collect_structure(sub, true)) {
+  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian)
+      : sub_(sub), warm_(warm), jac_(collect_structure(sub, false)), hess_(collect_structure(sub, true)),
+        convexified_hessian_(convexified_hessian) {
     sub_.bounds(xl_, xu_, gl_, gu_);
   }
 
@@ -168,16 +169,33 @@ class SubproblemTnlp : public Ipopt::TNLP {
         Number* v;
         const Number* lambda;
         const std::vector<int>* slot;
+        const std::vector<double>* gl;
+        const std::vector<double>* gu;
+        bool convexified = false;
         std::size_t entry = 0;
         bool finite = true;
         void hessian(int row, int, int, double value) override {
-          v[(*slot)[entry++]] += lambda[row] * value;
+          double weight = lambda[row];
+          // Convexified Lagrangian Hessian: every nonlinear row is convex on its feasible side
+          // (g <= u) or concave (g >= l), but Ipopt's multiplier of a row can have the wrong
+          // sign away from the solution, which makes the Hessian indefinite and sends Ipopt
+          // into inertia correction. Dropping those terms keeps it PSD; at a KKT point the
+          // signs are right, so it is exact there.
+          if (convexified) {
+            const bool upper_only = (*gu)[row] < 1e19 && (*gl)[row] <= -1e19;
+            const bool lower_only = (*gl)[row] > -1e19 && (*gu)[row] >= 1e19;
+            if ((upper_only && weight < 0) || (lower_only && weight > 0)) weight = 0;
+          }
+          v[(*slot)[entry++]] += weight * value;
           finite = finite && std::isfinite(value);
         }
       } sink;
       sink.v = values;
       sink.lambda = lambda;
       sink.slot = &hess_.slot_of_entry;
+      sink.gl = &gl_;
+      sink.gu = &gu_;
+      sink.convexified = convexified_hessian_;
       std::fill(values, values + nele, 0.0);
       sub_.traverse(x, sink);
       return sink.finite;
@@ -215,6 +233,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
   const ConvexSubproblem& sub_;
   const PrimalDual* warm_;
   SparseStructure jac_, hess_;
+  bool convexified_hessian_ = true;
   std::vector<double> xl_, xu_, gl_, gu_;
 };
 
@@ -263,7 +282,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
                                     const PrimalDual* warm) {
   SubproblemSolution failed;
   try {
-    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr);
+    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(false);
     auto& opt = *app->Options();
@@ -279,6 +298,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
     opt.SetStringValue("mu_strategy", options.mu_strategy);
     opt.SetNumericValue("bound_push", options.bound_push);
     opt.SetNumericValue("bound_frac", options.bound_push);
+    opt.SetNumericValue("max_hessian_perturbation", options.max_hessian_perturbation);
     if (options.warm_start && warm != nullptr) {
       opt.SetStringValue("warm_start_init_point", "yes");
       opt.SetNumericValue("warm_start_bound_push", 1e-6);

@@ -17,6 +17,8 @@ struct IpoptOptions {
   bool warm_start = false;
   std::string mu_strategy = "monotone";
   double bound_push = 1e-4;  // bound_push and bound_frac
+  double max_hessian_perturbation = 1e-2;  // cap on Ipopt's inertia correction delta_w
+  bool convexified_hessian = true;  // drop Hessian terms of rows whose multiplier has the wrong sign
 };
 
 // A primal-dual point to start from (warm start); sizes must match the subproblem.

@@ -68,6 +68,8 @@ std::vector<std::string> Settings::validate() const {
        "must be in (0, 1e-3)", ipopt_tolerance);
   need(std::isfinite(ipopt_bound_push) && ipopt_bound_push > 0 && ipopt_bound_push <= 0.5, "ipopt_bound_push",
        "must be in (0, 0.5]", ipopt_bound_push);
+  need(std::isfinite(ipopt_max_hessian_perturbation) && ipopt_max_hessian_perturbation > 0,
+       "ipopt_max_hessian_perturbation", "must be > 0", ipopt_max_hessian_perturbation);
   need(ipopt_max_iterations >= 1, "ipopt_max_iterations", "must be >= 1", ipopt_max_iterations);
   need(ipopt_print_level >= 0 && ipopt_print_level <= 12, "ipopt_print_level", "must be in 0..12", ipopt_print_level);
   need(min_served >= -1, "min_served", "must be >= 0, or -1 for the max-served count", min_served);
@@ -129,6 +131,8 @@ const std::map<std::string, Setter>& setters() {
       {"certify_add_attempts", [](Settings& s, const std::string& v) { s.certify_add_attempts = parse_int("certify_add_attempts", v); }},
       {"balanced_product_split", [](Settings& s, const std::string& v) { s.balanced_product_split = parse_bool("balanced_product_split", v); }},
       {"running_sum_cache", [](Settings& s, const std::string& v) { s.running_sum_cache = parse_bool("running_sum_cache", v); }},
+      {"convexified_hessian", [](Settings& s, const std::string& v) { s.convexified_hessian = parse_bool("convexified_hessian", v); }},
+      {"implied_bounds", [](Settings& s, const std::string& v) { s.implied_bounds = parse_bool("implied_bounds", v); }},
       {"warm_start", [](Settings& s, const std::string& v) { s.warm_start = parse_bool("warm_start", v); }},
       {"ipopt_tolerance", [](Settings& s, const std::string& v) { s.ipopt_tolerance = parse_double("ipopt_tolerance", v); }},
       {"ipopt_max_iterations", [](Settings& s, const std::string& v) { s.ipopt_max_iterations = parse_int("ipopt_max_iterations", v); }},
@@ -138,6 +142,7 @@ const std::map<std::string, Setter>& setters() {
          s.ipopt_mu_strategy = v;
        }},
       {"ipopt_bound_push", [](Settings& s, const std::string& v) { s.ipopt_bound_push = parse_double("ipopt_bound_push", v); }},
+      {"ipopt_max_hessian_perturbation", [](Settings& s, const std::string& v) { s.ipopt_max_hessian_perturbation = parse_double("ipopt_max_hessian_perturbation", v); }},
       {"ipopt_print_level", [](Settings& s, const std::string& v) { s.ipopt_print_level = parse_int("ipopt_print_level", v); }},
   };
   return table;

@@ -63,6 +63,7 @@ class Engine {
     spec.conservative_cache = spec.resources_fixed;
     spec.balanced_product_split = settings_.balanced_product_split;
     spec.running_sum_cache = settings_.running_sum_cache;
+    spec.implied_bounds = settings_.implied_bounds;
     spec.served_margin = settings_.served_margin;
     double total = 0;
     for (double s : problem_.data_mbit) total += s;
@@ -223,22 +224,37 @@ class Engine {
     options.warm_start = settings_.warm_start;
     options.mu_strategy = settings_.ipopt_mu_strategy;
     options.bound_push = settings_.ipopt_bound_push;
+    options.max_hessian_perturbation = settings_.ipopt_max_hessian_perturbation;
+    options.convexified_hessian = settings_.convexified_hessian;
     if (settings_.time_limit_s > 0) options.max_cpu_s = std::max(0.01, deadline() - elapsed());
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
     step.solution = solve_subproblem(subproblem, options, warm_fits ? warm : nullptr);
     if (!step.solution.usable() && !out_of_time()) {
-      // Ipopt's iteration count on a subproblem is erratic (docs/ALGORITHM.md): one retry
-      // with the other barrier strategy and Ipopt's default bound push before giving up.
+      // Ipopt fails on a few subproblems (Restoration_Failed after an emergency step,
+      // docs/ALGORITHM.md). Retry 1: the other barrier strategy and Ipopt's default bound
+      // push. Retry 2: also Ipopt's unbounded inertia correction, which is slow (up to 1 s per
+      // Ipopt iteration at K 40) but sure, so it gets at most 300 Ipopt iterations.
       IpoptOptions retry = options;
       retry.mu_strategy = options.mu_strategy == "monotone" ? "adaptive" : "monotone";
       retry.bound_push = 1e-2;
       retry.warm_start = false;
-      const int first_iterations = step.solution.iterations;
-      SubproblemSolution second = solve_subproblem(subproblem, retry, nullptr);
-      second.iterations += first_iterations;
-      second.status += " (retry; first: " + step.solution.status + ")";
-      if (second.usable() || second.max_violation < step.solution.max_violation) step.solution = std::move(second);
+      IpoptOptions last_resort = retry;
+      last_resort.max_hessian_perturbation = 1e20;
+      last_resort.max_iterations = std::min(options.max_iterations, 300);
+      const std::string first_status = step.solution.status;
+      int attempt = 1;
+      for (const IpoptOptions& again : {retry, last_resort}) {
+        if (step.solution.usable() || out_of_time()) break;
+        ++attempt;
+        IpoptOptions timed = again;
+        if (settings_.time_limit_s > 0) timed.max_cpu_s = std::max(0.01, deadline() - elapsed());
+        SubproblemSolution next = solve_subproblem(subproblem, timed, nullptr);
+        next.iterations += step.solution.iterations;
+        if (next.usable() || next.max_violation < step.solution.max_violation) step.solution = std::move(next);
+        else step.solution.iterations = next.iterations;
+      }
+      step.solution.status += " (attempt " + std::to_string(attempt) + "; first: " + first_status + ")";
     }
     rec.solve_s = watch.seconds() - rec.approximate_s;
     rec.subproblem_status = step.solution.status;
