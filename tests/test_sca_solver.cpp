@@ -148,6 +148,30 @@ TEST(MaxServed, FullDuplexServesAtLeastAsManyAsHalfDuplexOverSeeds) {
   EXPECT_GE(fd, hd);
 }
 
+TEST(MaxServed, SpeedVariantsReachTheSameAnswerAsTheReference) {
+  // implied_bounds cuts off no optimum and convexified_hessian changes only Ipopt's path, so
+  // on an instance with one clear answer (two easy devices and one with far too much data)
+  // every combination certifies the same served set.
+  Scenario s = default_scenario(30);
+  s.devices = {make_device("easy1", {450, 150}, 20, 2, 12), make_device("easy2", {300, 350}, 25, 4, 14),
+               make_device("huge", {100, 100}, 5000, 3, 14)};
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    for (bool bounds : {true, false}) {
+      for (bool convexified : {true, false}) {
+        Settings settings = quiet_settings(d);
+        settings.implied_bounds = bounds;
+        settings.convexified_hessian = convexified;
+        const SolveResult r = solve(s, settings);
+        expect_certified(s, r);
+        const char* duplex = d == Duplex::FD ? "fd" : "hd";
+        EXPECT_EQ(r.evaluation.served, 2) << duplex << " bounds " << bounds << " convexified " << convexified;
+        EXPECT_TRUE(r.plan.devices[0].served && r.plan.devices[1].served)
+            << duplex << " bounds " << bounds << " convexified " << convexified;
+      }
+    }
+  }
+}
+
 TEST(MaxServed, ServedDevicesMeetTheRateThresholdInEveryUplinkSlot) {
   // Figure 4's r_thresh: with 3 Mbit/s per slot, every served device's uplink planning rate
   // is at least that in every slot of its window; the evaluator agrees.

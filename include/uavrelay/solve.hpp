@@ -84,7 +84,7 @@ struct Settings {
 
   // ---- Ipopt (each convex subproblem) ----
   double ipopt_tolerance = 1e-7;
-  int ipopt_max_iterations = 3000;
+  int ipopt_max_iterations = 1000;
   int ipopt_print_level = 0;
   // Ipopt's barrier update: "monotone" (Fiacco-McCormick) or "adaptive".
   std::string ipopt_mu_strategy = "monotone";
