@@ -172,6 +172,20 @@ TEST(MaxServed, SpeedVariantsReachTheSameAnswerAsTheReference) {
   }
 }
 
+TEST(MaxServed, TimeLimitStillGivesACertifiedPlan) {
+  // The paper default takes about 2 s here; with 0.2 s the solve stops on the limit (Ipopt is
+  // stopped by wall clock, not only CPU time) and still returns a plan the evaluator passes.
+  GeneratorRequest req;
+  req.preset = "paper-default";
+  req.seed = 1;
+  const Scenario s = generate_scenario(req);
+  Settings settings = quiet_settings(Duplex::HD);
+  settings.time_limit_s = 0.2;
+  const SolveResult r = solve(s, settings);
+  EXPECT_EQ(r.status, SolveStatus::TimeLimit) << r.message;
+  expect_certified(s, r);
+}
+
 TEST(MaxServed, ServedDevicesMeetTheRateThresholdInEveryUplinkSlot) {
   // Figure 4's r_thresh: with 3 Mbit/s per slot, every served device's uplink planning rate
   // is at least that in every slot of its window; the evaluator agrees.

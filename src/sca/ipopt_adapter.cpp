@@ -6,6 +6,7 @@
 #include <IpTNLP.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cmath>
 #include <map>
@@ -41,9 +42,9 @@ SparseStructure collect_structure(const ConvexSubproblem& sub, bool hessian) {
 
 class SubproblemTnlp : public Ipopt::TNLP {
  public:
-  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian)
+  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double max_wall_s)
       : sub_(sub), warm_(warm), jac_(collect_structure(sub, false)), hess_(collect_structure(sub, true)),
-        convexified_hessian_(convexified_hessian) {
+        convexified_hessian_(convexified_hessian), max_wall_s_(max_wall_s) {
     sub_.bounds(xl_, xu_, gl_, gu_);
   }
 
@@ -208,6 +209,11 @@ class SubproblemTnlp : public Ipopt::TNLP {
                              Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     result.iterations = iter;
+    // Ipopt 3.11 limits CPU time only; on a loaded machine wall time runs ahead of it, so the
+    // solve's wall-clock limit is enforced here (Ipopt then stops with User_Requested_Stop).
+    if (max_wall_s_ > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > max_wall_s_)
+      return false;
     return true;
   }
 
@@ -234,6 +240,8 @@ class SubproblemTnlp : public Ipopt::TNLP {
   const PrimalDual* warm_;
   SparseStructure jac_, hess_;
   bool convexified_hessian_ = true;
+  double max_wall_s_ = 0;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::vector<double> xl_, xu_, gl_, gu_;
 };
 
@@ -268,6 +276,7 @@ SubproblemOutcome outcome_of(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Solved_To_Acceptable_Level: return SubproblemOutcome::SolvedAcceptable;
     case Ipopt::Maximum_Iterations_Exceeded: return SubproblemOutcome::IterationLimit;
     case Ipopt::Maximum_CpuTime_Exceeded: return SubproblemOutcome::TimeLimit;
+    case Ipopt::User_Requested_Stop: return SubproblemOutcome::TimeLimit;  // only the wall-clock limit stops it
     case Ipopt::Infeasible_Problem_Detected: return SubproblemOutcome::Infeasible;
     default: return SubproblemOutcome::Failed;
   }
@@ -282,7 +291,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
                                     const PrimalDual* warm) {
   SubproblemSolution failed;
   try {
-    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian);
+    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.max_cpu_s);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(false);
     auto& opt = *app->Options();

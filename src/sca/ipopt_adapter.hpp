@@ -12,7 +12,7 @@ namespace uavrelay::sca {
 struct IpoptOptions {
   double tolerance = 1e-7;
   int max_iterations = 1000;
-  double max_cpu_s = 0;  // 0 = no limit
+  double max_cpu_s = 0;  // 0 = no limit; also enforced as wall-clock seconds
   int print_level = 0;
   bool warm_start = false;
   std::string mu_strategy = "monotone";
