@@ -145,10 +145,8 @@ struct Variant {
 
 class SubproblemDerivatives : public ::testing::TestWithParam<Variant> {};
 
-TEST_P(SubproblemDerivatives, MatchCentralFiniteDifferences) {
-  const Variant v = GetParam();
-  const Scenario s = small_instance(3, 10);
-  const ScaledProblem p = make_scaled_problem(s, v.duplex);
+// The subproblem of a variant on the 3-device instance (every device active and in the set).
+SubproblemSpec variant_spec(const Variant& v) {
   SubproblemSpec spec;
   spec.goal = v.goal;
   spec.mu = 2.5;
@@ -161,6 +159,14 @@ TEST_P(SubproblemDerivatives, MatchCentralFiniteDifferences) {
   spec.conservative_cache = v.resources_fixed;
   spec.balanced_product_split = v.balanced;
   spec.running_sum_cache = v.running_sum;
+  return spec;
+}
+
+TEST_P(SubproblemDerivatives, MatchCentralFiniteDifferences) {
+  const Variant v = GetParam();
+  const Scenario s = small_instance(3, 10);
+  const ScaledProblem p = make_scaled_problem(s, v.duplex);
+  const SubproblemSpec spec = variant_spec(v);
   check_derivatives(p, spec, busy_point(p, s));
 }
 
@@ -190,18 +196,7 @@ TEST_P(SubproblemDerivatives, EveryRowIsConvexOnItsFeasibleSide) {
   const Variant v = GetParam();
   const Scenario s = small_instance(3, 10);
   const ScaledProblem p = make_scaled_problem(s, v.duplex);
-  SubproblemSpec spec;
-  spec.goal = v.goal;
-  spec.mu = 2.5;
-  spec.active.assign(3, true);
-  spec.ratio_set.assign(3, true);
-  spec.throughput_weight = v.goal == Goal::MinRatio ? 1.0 : 0.0;
-  spec.min_served = 1;
-  spec.trajectory_fixed = v.trajectory_fixed;
-  spec.resources_fixed = v.resources_fixed;
-  spec.conservative_cache = v.resources_fixed;
-  spec.balanced_product_split = v.balanced;
-  spec.running_sum_cache = v.running_sum;
+  const SubproblemSpec spec = variant_spec(v);
   ConvexSubproblem sub(p, spec, busy_point(p, s));
   std::vector<double> xl, xu, gl, gu;
   sub.bounds(xl, xu, gl, gu);

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "model/json_io.hpp"
+#include "model/text_number.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
@@ -88,27 +89,16 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text, const s
 }
 
 long long parse_integer(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size()) throw InputError({{what, "expected an integer, got \"" + text + "\""}});
-  return v;
+  const auto v = detail::parse_whole(text);
+  if (!v) throw InputError({{what, "expected an integer, got \"" + text + "\""}});
+  return *v;
 }
 
+// number_field writes finite numbers only (JSON has no nan), so anything else is damage.
 double parse_number(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size()) throw InputError({{what, "expected a number, got \"" + text + "\""}});
-  return v;
+  const auto v = detail::parse_real(text);
+  if (!v) throw InputError({{what, "expected a finite number, got \"" + text + "\""}});
+  return *v;
 }
 
 bool parse_bool(const std::string& text, const std::string& what) {

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "model/json_io.hpp"
+#include "model/text_number.hpp"
 #include "uavrelay/scenario.hpp"
 
 namespace uavrelay {
@@ -168,22 +169,8 @@ const std::vector<KeySpec>& key_specs() {
   return table;
 }
 
-std::optional<double> parse_real(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return std::nullopt;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (*end != '\0' || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
-
-std::optional<long long> parse_whole(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const long long value = std::strtoll(text.c_str(), &end, 10);
-  if (*end != '\0' || errno == ERANGE) return std::nullopt;
-  return value;
-}
+using detail::parse_real;
+using detail::parse_whole;
 
 // Applies one override; returns an error message, or "" when it was applied.
 std::string apply_override(GeneratorParams& params, const KeySpec& spec, const std::string& value) {

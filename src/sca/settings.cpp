@@ -2,7 +2,10 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <limits>
 #include <sstream>
+
+#include "model/text_number.hpp"
 
 #include "uavrelay/solve.hpp"
 
@@ -81,28 +84,16 @@ namespace {
 using Setter = std::function<void(Settings&, const std::string&)>;
 
 double parse_double(const std::string& key, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v))
-    throw InputError({{key, "expected a finite number, got \"" + text + "\""}});
-  return v;
+  const auto v = detail::parse_real(text);
+  if (!v) throw InputError({{key, "expected a finite number, got \"" + text + "\""}});
+  return *v;
 }
 
 int parse_int(const std::string& key, const std::string& text) {
-  std::size_t used = 0;
-  long v = 0;
-  try {
-    v = std::stol(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty()) throw InputError({{key, "expected an integer, got \"" + text + "\""}});
-  return static_cast<int>(v);
+  const auto v = detail::parse_whole(text);
+  if (!v || *v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())
+    throw InputError({{key, "expected an integer, got \"" + text + "\""}});
+  return static_cast<int>(*v);
 }
 
 bool parse_bool(const std::string& key, const std::string& text) {
