@@ -2,6 +2,8 @@
 // returns false; Ipopt's return codes map onto SubproblemOutcome.
 #include "sca/ipopt_adapter.hpp"
 
+#include "model/text_number.hpp"
+
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
@@ -46,6 +48,12 @@ class SubproblemTnlp : public Ipopt::TNLP {
       : sub_(sub), warm_(warm), jac_(collect_structure(sub, false)), hess_(collect_structure(sub, true)),
         convexified_hessian_(convexified_hessian), max_wall_s_(max_wall_s) {
     sub_.bounds(xl_, xu_, gl_, gu_);
+    // Which side of each row is its feasible one, once (eval_h reads it per Hessian entry).
+    row_side_.resize(gl_.size(), RowSide::Other);
+    for (std::size_t j = 0; j < gl_.size(); ++j) {
+      if (gu_[j] < 1e19 && gl_[j] <= -1e19) row_side_[j] = RowSide::UpperOnly;
+      if (gl_[j] > -1e19 && gu_[j] >= 1e19) row_side_[j] = RowSide::LowerOnly;
+    }
   }
 
   SubproblemSolution result;
@@ -170,8 +178,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
         Number* v;
         const Number* lambda;
         const std::vector<int>* slot;
-        const std::vector<double>* gl;
-        const std::vector<double>* gu;
+        const std::vector<RowSide>* side;
         bool convexified = false;
         std::size_t entry = 0;
         bool finite = true;
@@ -183,9 +190,8 @@ class SubproblemTnlp : public Ipopt::TNLP {
           // into inertia correction. Dropping those terms keeps it PSD; at a KKT point the
           // signs are right, so it is exact there.
           if (convexified) {
-            const bool upper_only = (*gu)[row] < 1e19 && (*gl)[row] <= -1e19;
-            const bool lower_only = (*gl)[row] > -1e19 && (*gu)[row] >= 1e19;
-            if ((upper_only && weight < 0) || (lower_only && weight > 0)) weight = 0;
+            const RowSide s = (*side)[row];
+            if ((s == RowSide::UpperOnly && weight < 0) || (s == RowSide::LowerOnly && weight > 0)) weight = 0;
           }
           v[(*slot)[entry++]] += weight * value;
           finite = finite && std::isfinite(value);
@@ -194,8 +200,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
       sink.v = values;
       sink.lambda = lambda;
       sink.slot = &hess_.slot_of_entry;
-      sink.gl = &gl_;
-      sink.gu = &gu_;
+      sink.side = &row_side_;
       sink.convexified = convexified_hessian_;
       std::fill(values, values + nele, 0.0);
       sub_.traverse(x, sink);
@@ -239,6 +244,8 @@ class SubproblemTnlp : public Ipopt::TNLP {
   const ConvexSubproblem& sub_;
   const PrimalDual* warm_;
   SparseStructure jac_, hess_;
+  enum class RowSide : signed char { Other, UpperOnly, LowerOnly };
+  std::vector<RowSide> row_side_;
   bool convexified_hessian_ = true;
   double max_wall_s_ = 0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
@@ -326,12 +333,13 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
         const std::size_t eq = item.find('=');
         if (eq == std::string::npos) continue;
         const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
-        char* end = nullptr;
-        const long as_int = std::strtol(value.c_str(), &end, 10);
-        if (end && *end == '\0' && !value.empty()) { opt.SetIntegerValue(name, static_cast<int>(as_int)); continue; }
-        const double as_double = std::strtod(value.c_str(), &end);
-        if (end && *end == '\0' && !value.empty()) { opt.SetNumericValue(name, as_double); continue; }
-        opt.SetStringValue(name, value);
+        if (const auto whole = detail::parse_whole(value)) {
+          opt.SetIntegerValue(name, static_cast<int>(*whole));
+        } else if (const auto real = detail::parse_real(value)) {
+          opt.SetNumericValue(name, *real);
+        } else {
+          opt.SetStringValue(name, value);
+        }
       }
     }
     // Initialize("") so that a stray ipopt.opt in the working directory is never read.

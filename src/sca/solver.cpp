@@ -226,10 +226,14 @@ class Engine {
     options.bound_push = settings_.ipopt_bound_push;
     options.max_hessian_perturbation = settings_.ipopt_max_hessian_perturbation;
     options.convexified_hessian = settings_.convexified_hessian;
-    if (settings_.time_limit_s > 0) options.max_cpu_s = std::max(0.01, deadline() - elapsed());
+    // Each attempt gets what is left of the phase's deadline.
+    auto solve_within_deadline = [&](IpoptOptions attempt_options, const PrimalDual* start) {
+      if (settings_.time_limit_s > 0) attempt_options.max_cpu_s = std::max(0.01, deadline() - elapsed());
+      return solve_subproblem(subproblem, attempt_options, start);
+    };
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
-    step.solution = solve_subproblem(subproblem, options, warm_fits ? warm : nullptr);
+    step.solution = solve_within_deadline(options, warm_fits ? warm : nullptr);
     if (!step.solution.usable() && !out_of_time()) {
       // Ipopt fails on a few subproblems (Restoration_Failed after an emergency step,
       // docs/ALGORITHM.md). Retry 1: the other barrier strategy and Ipopt's default bound
@@ -247,9 +251,7 @@ class Engine {
       for (const IpoptOptions& again : {retry, last_resort}) {
         if (step.solution.usable() || out_of_time()) break;
         ++attempt;
-        IpoptOptions timed = again;
-        if (settings_.time_limit_s > 0) timed.max_cpu_s = std::max(0.01, deadline() - elapsed());
-        SubproblemSolution next = solve_subproblem(subproblem, timed, nullptr);
+        SubproblemSolution next = solve_within_deadline(again, nullptr);
         next.iterations += step.solution.iterations;
         if (next.usable() || next.max_violation < step.solution.max_violation) step.solution = std::move(next);
         else step.solution.iterations = next.iterations;
