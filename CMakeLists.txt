@@ -18,6 +18,10 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# SuiteSparse AMD + LDL: the sparse LDL^T of the interior-point backend (Debian libsuitesparse-dev).
+find_path(SUITESPARSE_INCLUDE_DIR ldl.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(SUITESPARSE_LDL_LIBRARY ldl REQUIRED)
+find_library(SUITESPARSE_AMD_LIBRARY amd REQUIRED)
 
 # The library: everything under src/, public headers under include/uavrelay/.
 file(GLOB_RECURSE UAVRELAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -28,7 +32,9 @@ target_include_directories(uavrelay
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
 # Ipopt is a private dependency: no public header includes it.
-target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PkgConfig::IPOPT)
+target_include_directories(uavrelay SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE PkgConfig::IPOPT ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
 
 # The thin command-line tool.
 file(GLOB UAVRELAY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   coinor-libipopt-dev       # Ipopt 3.11 (interior point NLP solver, with MUMPS)
+  libsuitesparse-dev        # AMD ordering + LDL^T for the interior-point backend
   nlohmann-json3-dev        # JSON reading and writing
   libcli11-dev              # command-line parsing
   libgtest-dev googletest   # unit tests

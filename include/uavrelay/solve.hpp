@@ -22,6 +22,14 @@ enum class Method {
 const char* to_string(Method method);             // "sca", "fixed-trajectory", "fixed-resources"
 Method method_from_string(const std::string& text);  // throws InputError
 
+// The solver of each convex subproblem.
+enum class Backend {
+  InteriorPoint,  // the library's own primal-dual interior-point method (src/ipm), the default
+  Ipopt,          // Ipopt 3.11 with MUMPS, the reference
+};
+const char* to_string(Backend backend);              // "ipm", "ipopt"
+Backend backend_from_string(const std::string& text);  // throws InputError
+
 // Every knob of the solver, with its default. Settings::validate() names a bad field.
 struct Settings {
   // ---- The problem ----
@@ -81,6 +89,15 @@ struct Settings {
   bool convexified_hessian = true;
   // Start each Ipopt solve from the previous subproblem's primal-dual solution.
   bool warm_start = false;
+
+  // ---- The subproblem backend ----
+  // ipm: the library's interior-point method (one AMD ordering and symbolic LDL^T per
+  // subproblem, docs/ALGORITHM.md); a subproblem it cannot solve goes to Ipopt. ipopt: Ipopt only.
+  Backend backend = Backend::InteriorPoint;
+  // Scaled primal, dual and complementarity tolerance of the interior-point method.
+  double ipm_tolerance = 1e-8;
+  // Newton steps per subproblem, at most.
+  int ipm_max_iterations = 200;
 
   // ---- Ipopt (each convex subproblem) ----
   double ipopt_tolerance = 1e-7;

@@ -21,31 +21,10 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-SparseStructure collect_structure(const ConvexSubproblem& sub, bool hessian) {
-  struct Recorder : Sink {
-    bool want_hessian = false;
-    std::map<std::pair<int, int>, int> slot;
-    SparseStructure s;
-    void add(int i, int j) {
-      auto [it, inserted] = slot.emplace(std::make_pair(i, j), static_cast<int>(s.rows.size()));
-      if (inserted) {
-        s.rows.push_back(i);
-        s.cols.push_back(j);
-      }
-      s.slot_of_entry.push_back(it->second);
-    }
-    void jacobian(int row, int col, double) override { if (!want_hessian) add(row, col); }
-    void hessian(int, int i, int j, double) override { if (want_hessian) add(i, j); }
-  } rec;
-  rec.want_hessian = hessian;
-  sub.traverse(sub.starting_point().data(), rec);
-  return rec.s;
-}
-
 class SubproblemTnlp : public Ipopt::TNLP {
  public:
   SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double max_wall_s)
-      : sub_(sub), warm_(warm), jac_(collect_structure(sub, false)), hess_(collect_structure(sub, true)),
+      : sub_(sub), warm_(warm), jac_(jacobian_structure(sub)), hess_(hessian_structure(sub)),
         convexified_hessian_(convexified_hessian), max_wall_s_(max_wall_s) {
     sub_.bounds(xl_, xu_, gl_, gu_);
     // Which side of each row is its feasible one, once (eval_h reads it per Hessian entry).
@@ -291,8 +270,6 @@ SubproblemOutcome outcome_of(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-SparseStructure jacobian_structure(const ConvexSubproblem& sub) { return collect_structure(sub, false); }
-SparseStructure hessian_structure(const ConvexSubproblem& sub) { return collect_structure(sub, true); }
 
 SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOptions& options,
                                     const PrimalDual* warm) {

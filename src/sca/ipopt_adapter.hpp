@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sca/formulation.hpp"
+#include "sca/subproblem_solution.hpp"
 
 namespace uavrelay::sca {
 
@@ -21,35 +22,8 @@ struct IpoptOptions {
   bool convexified_hessian = true;  // drop Hessian terms of rows whose multiplier has the wrong sign
 };
 
-// A primal-dual point to start from (warm start); sizes must match the subproblem.
-struct PrimalDual {
-  std::vector<double> x, bound_lower_multipliers, bound_upper_multipliers, constraint_multipliers;
-};
-
-enum class SubproblemOutcome { Solved, SolvedAcceptable, IterationLimit, TimeLimit, Infeasible, Failed };
-
-struct SubproblemSolution {
-  SubproblemOutcome outcome = SubproblemOutcome::Failed;
-  std::string status;   // Ipopt's return status, as text
-  int iterations = 0;
-  double objective = 0;
-  double max_violation = 0;  // worst constraint or bound violation of `solution.x`
-  PrimalDual solution;
-  bool usable() const {
-    return outcome == SubproblemOutcome::Solved || outcome == SubproblemOutcome::SolvedAcceptable;
-  }
-};
-
 SubproblemSolution solve_subproblem(const ConvexSubproblem& subproblem, const IpoptOptions& options,
                                     const PrimalDual* warm = nullptr);
 
-// The exact Lagrangian-Hessian and Jacobian sparsity of a subproblem (row, col) with duplicates
-// merged, as the adapter gives them to Ipopt; exposed for the derivative tests.
-struct SparseStructure {
-  std::vector<int> rows, cols;
-  std::vector<int> slot_of_entry;  // emission order -> index in rows/cols
-};
-SparseStructure jacobian_structure(const ConvexSubproblem& subproblem);
-SparseStructure hessian_structure(const ConvexSubproblem& subproblem);
 
 }  // namespace uavrelay::sca

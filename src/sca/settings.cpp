@@ -27,6 +27,20 @@ Method method_from_string(const std::string& text) {
   throw InputError({{"method", "must be sca, fixed-trajectory or fixed-resources, got \"" + text + "\""}});
 }
 
+const char* to_string(Backend backend) {
+  switch (backend) {
+    case Backend::InteriorPoint: return "ipm";
+    case Backend::Ipopt: return "ipopt";
+  }
+  return "?";
+}
+
+Backend backend_from_string(const std::string& text) {
+  if (text == "ipm") return Backend::InteriorPoint;
+  if (text == "ipopt") return Backend::Ipopt;
+  throw InputError({{"backend", "must be ipm or ipopt, got \"" + text + "\""}});
+}
+
 const char* to_string(SolveStatus status) {
   switch (status) {
     case SolveStatus::Converged: return "converged";
@@ -73,6 +87,9 @@ std::vector<std::string> Settings::validate() const {
        "must be in (0, 0.5]", ipopt_bound_push);
   need(std::isfinite(ipopt_max_hessian_perturbation) && ipopt_max_hessian_perturbation > 0,
        "ipopt_max_hessian_perturbation", "must be > 0", ipopt_max_hessian_perturbation);
+  need(std::isfinite(ipm_tolerance) && ipm_tolerance > 0 && ipm_tolerance < 1e-3, "ipm_tolerance",
+       "must be in (0, 1e-3)", ipm_tolerance);
+  need(ipm_max_iterations >= 1, "ipm_max_iterations", "must be >= 1", ipm_max_iterations);
   need(ipopt_max_iterations >= 1, "ipopt_max_iterations", "must be >= 1", ipopt_max_iterations);
   need(ipopt_print_level >= 0 && ipopt_print_level <= 12, "ipopt_print_level", "must be in 0..12", ipopt_print_level);
   need(min_served >= -1, "min_served", "must be >= 0, or -1 for the max-served count", min_served);
@@ -125,6 +142,9 @@ const std::map<std::string, Setter>& setters() {
       {"convexified_hessian", [](Settings& s, const std::string& v) { s.convexified_hessian = parse_bool("convexified_hessian", v); }},
       {"implied_bounds", [](Settings& s, const std::string& v) { s.implied_bounds = parse_bool("implied_bounds", v); }},
       {"warm_start", [](Settings& s, const std::string& v) { s.warm_start = parse_bool("warm_start", v); }},
+      {"backend", [](Settings& s, const std::string& v) { s.backend = backend_from_string(v); }},
+      {"ipm_tolerance", [](Settings& s, const std::string& v) { s.ipm_tolerance = parse_double("ipm_tolerance", v); }},
+      {"ipm_max_iterations", [](Settings& s, const std::string& v) { s.ipm_max_iterations = parse_int("ipm_max_iterations", v); }},
       {"ipopt_tolerance", [](Settings& s, const std::string& v) { s.ipopt_tolerance = parse_double("ipopt_tolerance", v); }},
       {"ipopt_max_iterations", [](Settings& s, const std::string& v) { s.ipopt_max_iterations = parse_int("ipopt_max_iterations", v); }},
       {"ipopt_mu_strategy", [](Settings& s, const std::string& v) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sca/formulation.hpp"
+#include "sca/ipm_adapter.hpp"
 #include "sca/ipopt_adapter.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/solve.hpp"
@@ -233,7 +234,22 @@ class Engine {
     };
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
-    step.solution = solve_within_deadline(options, warm_fits ? warm : nullptr);
+    if (settings_.backend == Backend::InteriorPoint) {
+      ipm::IpmSettings ipm_settings;
+      ipm_settings.tolerance = settings_.ipm_tolerance;
+      ipm_settings.max_iterations = settings_.ipm_max_iterations;
+      if (settings_.time_limit_s > 0) ipm_settings.max_wall_s = std::max(0.01, deadline() - elapsed());
+      step.solution = solve_subproblem_ipm(subproblem, ipm_settings);
+      // A subproblem the interior-point method cannot solve goes to Ipopt (below).
+      if (!step.solution.usable() && !out_of_time()) {
+        const SubproblemSolution first = step.solution;
+        step.solution = solve_within_deadline(options, nullptr);
+        step.solution.iterations += first.iterations;
+        step.solution.status += " (after " + first.status + ")";
+      }
+    } else {
+      step.solution = solve_within_deadline(options, warm_fits ? warm : nullptr);
+    }
     if (!step.solution.usable() && !out_of_time()) {
       // Ipopt fails on a few subproblems (Restoration_Failed after an emergency step,
       // docs/ALGORITHM.md). Retry 1: the other barrier strategy and Ipopt's default bound

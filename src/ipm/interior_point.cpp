@@ -1,0 +1,629 @@
+// The primal-dual interior-point method of interior_point.hpp.
+//
+// Internally every row becomes scaled inequalities h_i(x) = sign_i (g_r(x) - b_i) d_i <= 0
+// with slacks s_i >= 0 (h + s = 0) and multipliers y_i >= 0, or scaled equalities
+// E_e(x) = (g_r(x) - b_e) d_e = 0 with free multipliers w_e; the bounds of the free variables
+// carry multipliers z_L, z_U >= 0. The perturbed KKT conditions solved by Newton's method are
+//   c d_f + J_h^T y + J_E^T w - z_L + z_U = 0,   h + s = 0,   E = 0,
+//   S y = sigma mu,   (x - x_L) z_L = sigma mu,   (x_U - x) z_U = sigma mu.
+#include "ipm/interior_point.hpp"
+
+#include "ipm/quasidefinite_ldl.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace uavrelay::ipm {
+
+const char* to_string(IpmStatus status) {
+  switch (status) {
+    case IpmStatus::Solved: return "Solved";
+    case IpmStatus::SolvedAcceptable: return "Solved_To_Acceptable_Level";
+    case IpmStatus::IterationLimit: return "Iteration_Limit";
+    case IpmStatus::TimeLimit: return "Time_Limit";
+    case IpmStatus::Infeasible: return "Infeasible";
+    case IpmStatus::Unbounded: return "Unbounded";
+    case IpmStatus::NumericalFailure: return "Numerical_Failure";
+    case IpmStatus::EvaluationFailure: return "Evaluation_Failure";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+bool finite_bound(double v) { return std::abs(v) < kInfinity; }
+double inf_norm(const std::vector<double>& v) {
+  double m = 0;
+  for (double e : v) m = std::max(m, std::abs(e));
+  return m;
+}
+
+// Largest step in (0, 1] keeping v + alpha dv >= (1 - tau) v for every component.
+double step_to_boundary(const std::vector<double>& v, const std::vector<double>& dv, double tau, double alpha) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (dv[i] < 0) alpha = std::min(alpha, -tau * v[i] / dv[i]);
+  return alpha;
+}
+
+class InteriorPoint {
+ public:
+  InteriorPoint(const ConvexProgram& program, const IpmSettings& settings)
+      : program_(program), shape_(program.shape()), settings_(settings) {}
+
+  IpmResult run(const std::vector<double>& x0);
+
+ private:
+  struct Inequality { int row; double sign, bound, scale; };
+  struct Equality { int row; double bound, scale; };
+  // A Jacobian entry's coefficient in one scaled row of the KKT matrix.
+  struct JacobianUse { int entry, free_var, constraint; double factor; int slot; };
+
+  void classify(const std::vector<double>& x0);
+  void scale_rows();
+  void analyze();
+  bool evaluate(bool with_derivatives);
+  void residuals();
+  bool factor(double& regularization);
+  // Newton direction for complementarity targets cs (S y), cl (L z_L), cu (U z_U).
+  void direction(const std::vector<double>& cs, const std::vector<double>& cl, const std::vector<double>& cu);
+  double mean_complementarity() const;
+  double unscaled_violation(const std::vector<double>& g) const;
+  void fill_result(IpmResult& result) const;
+
+  const ConvexProgram& program_;
+  const ProgramShape& shape_;
+  const IpmSettings& settings_;
+  int nf_ = 0, mi_ = 0, me_ = 0, dim_ = 0, complementarity_pairs_ = 0;
+  std::vector<int> free_of_var_, var_of_free_;
+  std::vector<Inequality> ineq_;
+  std::vector<Equality> eq_;
+  std::vector<JacobianUse> jac_uses_;
+  std::vector<int> hess_slot_;
+  std::vector<char> has_lower_, has_upper_;
+  double cost_scale_ = 1;
+  QuasiDefiniteLdl ldl_;
+  std::vector<double> kkt_, rhs_;
+  double dual_regularization_ = 0, last_regularization_ = 0;
+  // The iterate.
+  std::vector<double> x_, s_, y_, w_, zl_, zu_;
+  // Evaluations at x_ and the residuals.
+  std::vector<double> g_, jac_, hess_, row_weights_, h_, e_, rd_, rp_i_, slack_l_, slack_u_;
+  // The direction.
+  std::vector<double> dx_, ds_, dy_, dw_, dzl_, dzu_;
+  double primal_residual_ = 0, dual_residual_ = 0;
+  double evaluate_s_ = 0, factor_s_ = 0, analyze_s_ = 0;
+};
+
+void InteriorPoint::classify(const std::vector<double>& x0) {
+  const int n = shape_.num_variables;
+  free_of_var_.assign(n, -1);
+  var_of_free_.clear();
+  x_.assign(n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    const double lo = shape_.x_lower[j], hi = shape_.x_upper[j];
+    double v = j < static_cast<int>(x0.size()) && std::isfinite(x0[j]) ? x0[j] : 0.0;
+    if (finite_bound(lo) && finite_bound(hi) && hi - lo <= 1e-14 * std::max(1.0, std::abs(lo))) {
+      x_[j] = lo;  // fixed: eliminated
+      continue;
+    }
+    free_of_var_[j] = static_cast<int>(var_of_free_.size());
+    var_of_free_.push_back(j);
+    const bool l = finite_bound(lo), u = finite_bound(hi);
+    if (l) v = std::max(v, lo);
+    if (u) v = std::min(v, hi);
+    // Ipopt's push: p = min(kappa max(1, |bound|), kappa (hi - lo)).
+    const double k = settings_.bound_push;
+    const double width = l && u ? hi - lo : std::numeric_limits<double>::infinity();
+    if (l) v = std::max(v, lo + std::min(k * std::max(1.0, std::abs(lo)), k * width));
+    if (u) v = std::min(v, hi - std::min(k * std::max(1.0, std::abs(hi)), k * width));
+    x_[j] = v;
+  }
+  nf_ = static_cast<int>(var_of_free_.size());
+  has_lower_.assign(nf_, 0);
+  has_upper_.assign(nf_, 0);
+  for (int f = 0; f < nf_; ++f) {
+    has_lower_[f] = finite_bound(shape_.x_lower[var_of_free_[f]]);
+    has_upper_[f] = finite_bound(shape_.x_upper[var_of_free_[f]]);
+  }
+  ineq_.clear();
+  eq_.clear();
+  for (int r = 0; r < shape_.num_rows; ++r) {
+    const double lo = shape_.row_lower[r], hi = shape_.row_upper[r];
+    const bool l = finite_bound(lo), u = finite_bound(hi);
+    if (l && u && hi - lo <= 1e-14 * std::max(1.0, std::abs(lo))) {
+      eq_.push_back({r, lo, 1.0});
+      continue;
+    }
+    if (u) ineq_.push_back({r, 1.0, hi, 1.0});
+    if (l) ineq_.push_back({r, -1.0, lo, 1.0});
+  }
+  mi_ = static_cast<int>(ineq_.size());
+  me_ = static_cast<int>(eq_.size());
+  dim_ = nf_ + mi_ + me_;
+  complementarity_pairs_ = mi_;
+  for (int f = 0; f < nf_; ++f) complementarity_pairs_ += has_lower_[f] + has_upper_[f];
+}
+
+// Row d_i = min(1, max_row_gradient / max_j |dg_i/dx_j|) at the start, as Ipopt's
+// gradient-based scaling; the objective likewise.
+void InteriorPoint::scale_rows() {
+  std::vector<double> largest(shape_.num_rows, 0.0);
+  for (std::size_t e = 0; e < shape_.jacobian_rows.size(); ++e)
+    if (free_of_var_[shape_.jacobian_cols[e]] >= 0)
+      largest[shape_.jacobian_rows[e]] = std::max(largest[shape_.jacobian_rows[e]], std::abs(jac_[e]));
+  auto scale_of = [&](double m) { return m > settings_.max_row_gradient ? settings_.max_row_gradient / m : 1.0; };
+  for (Inequality& q : ineq_) q.scale = scale_of(largest[q.row]);
+  for (Equality& q : eq_) q.scale = scale_of(largest[q.row]);
+  double c_max = 0;
+  for (int f = 0; f < nf_; ++f) c_max = std::max(c_max, std::abs(shape_.cost[var_of_free_[f]]));
+  cost_scale_ = scale_of(c_max);
+}
+
+// The KKT pattern (upper triangle, variables first, then inequalities, then equalities) and
+// the place of every Hessian and Jacobian value in it.
+void InteriorPoint::analyze() {
+  const auto started = Clock::now();
+  std::vector<int> rows, cols;
+  const std::size_t nh = shape_.hessian_rows.size();
+  std::vector<int> hess_entry(nh, -1);
+  for (std::size_t h = 0; h < nh; ++h) {
+    const int a = free_of_var_[shape_.hessian_rows[h]], b = free_of_var_[shape_.hessian_cols[h]];
+    if (a < 0 || b < 0) continue;
+    hess_entry[h] = static_cast<int>(rows.size());
+    rows.push_back(std::min(a, b));
+    cols.push_back(std::max(a, b));
+  }
+  // Rows of g -> their scaled inequality copies (at most two) and equality.
+  std::vector<int> first_ineq(shape_.num_rows, -1), second_ineq(shape_.num_rows, -1), equality(shape_.num_rows, -1);
+  for (int i = 0; i < mi_; ++i) (first_ineq[ineq_[i].row] < 0 ? first_ineq : second_ineq)[ineq_[i].row] = i;
+  for (int e = 0; e < me_; ++e) equality[eq_[e].row] = e;
+  jac_uses_.clear();
+  std::vector<int> use_entry;
+  for (std::size_t e = 0; e < shape_.jacobian_rows.size(); ++e) {
+    const int r = shape_.jacobian_rows[e], f = free_of_var_[shape_.jacobian_cols[e]];
+    if (f < 0) continue;
+    auto use = [&](int constraint, double factor) {
+      jac_uses_.push_back({static_cast<int>(e), f, constraint, factor, -1});
+      use_entry.push_back(static_cast<int>(rows.size()));
+      rows.push_back(f);
+      cols.push_back(nf_ + constraint);
+    };
+    if (first_ineq[r] >= 0) use(first_ineq[r], ineq_[first_ineq[r]].sign * ineq_[first_ineq[r]].scale);
+    if (second_ineq[r] >= 0) use(second_ineq[r], ineq_[second_ineq[r]].sign * ineq_[second_ineq[r]].scale);
+    if (equality[r] >= 0) use(mi_ + equality[r], eq_[equality[r]].scale);
+  }
+  ldl_.analyze(dim_, rows, cols);
+  hess_slot_.assign(nh, -1);
+  for (std::size_t h = 0; h < nh; ++h)
+    if (hess_entry[h] >= 0) hess_slot_[h] = ldl_.slot_of_entry()[hess_entry[h]];
+  for (std::size_t u = 0; u < jac_uses_.size(); ++u) jac_uses_[u].slot = ldl_.slot_of_entry()[use_entry[u]];
+  kkt_.assign(ldl_.num_slots(), 0.0);
+  analyze_s_ += seconds_since(started);
+}
+
+bool InteriorPoint::evaluate(bool with_derivatives) {
+  const auto started = Clock::now();
+  bool ok;
+  if (with_derivatives) {
+    row_weights_.assign(shape_.num_rows, 0.0);
+    for (int i = 0; i < mi_; ++i) row_weights_[ineq_[i].row] += ineq_[i].sign * ineq_[i].scale * y_[i];
+    for (int e = 0; e < me_; ++e) row_weights_[eq_[e].row] += eq_[e].scale * w_[e];
+    ok = program_.derivatives(x_.data(), row_weights_.data(), g_.data(), jac_.data(), hess_.data());
+  } else {
+    ok = program_.rows(x_.data(), g_.data());
+  }
+  evaluate_s_ += seconds_since(started);
+  return ok;
+}
+
+// h, E, the bound slacks, the dual residual and their norms at x_ (g_, jac_ evaluated).
+void InteriorPoint::residuals() {
+  for (int i = 0; i < mi_; ++i) h_[i] = ineq_[i].sign * (g_[ineq_[i].row] - ineq_[i].bound) * ineq_[i].scale;
+  for (int e = 0; e < me_; ++e) e_[e] = (g_[eq_[e].row] - eq_[e].bound) * eq_[e].scale;
+  for (int f = 0; f < nf_; ++f) {
+    const int j = var_of_free_[f];
+    slack_l_[f] = has_lower_[f] ? x_[j] - shape_.x_lower[j] : 1.0;
+    slack_u_[f] = has_upper_[f] ? shape_.x_upper[j] - x_[j] : 1.0;
+    rd_[f] = cost_scale_ * shape_.cost[j] - zl_[f] + zu_[f];
+  }
+  for (const JacobianUse& u : jac_uses_)
+    rd_[u.free_var] += u.factor * jac_[u.entry] * (u.constraint < mi_ ? y_[u.constraint] : w_[u.constraint - mi_]);
+  primal_residual_ = 0;
+  for (int i = 0; i < mi_; ++i) {
+    rp_i_[i] = h_[i] + s_[i];
+    primal_residual_ = std::max(primal_residual_, std::abs(rp_i_[i]));
+  }
+  primal_residual_ = std::max(primal_residual_, inf_norm(e_));
+  // Dual residual relative to the multipliers' size (Ipopt's s_d with s_max = 100).
+  double multiplier_sum = 0;
+  for (double v : y_) multiplier_sum += std::abs(v);
+  for (double v : w_) multiplier_sum += std::abs(v);
+  for (int f = 0; f < nf_; ++f) multiplier_sum += std::abs(zl_[f]) + std::abs(zu_[f]);
+  const double count = std::max(1, mi_ + me_ + 2 * nf_);
+  const double sd = std::max(100.0, multiplier_sum / count) / 100.0;
+  dual_residual_ = inf_norm(rd_) / sd;
+}
+
+double InteriorPoint::mean_complementarity() const {
+  if (complementarity_pairs_ == 0) return 0;
+  double sum = 0;
+  for (int i = 0; i < mi_; ++i) sum += s_[i] * y_[i];
+  for (int f = 0; f < nf_; ++f) {
+    if (has_lower_[f]) sum += slack_l_[f] * zl_[f];
+    if (has_upper_[f]) sum += slack_u_[f] * zu_[f];
+  }
+  return sum / complementarity_pairs_;
+}
+
+// Assembles [[H + Sigma + dw, J^T], [J, -(S/Y) - dc]] and factors it; raises the
+// regularization until the inertia is (nf positive, mi + me negative).
+bool InteriorPoint::factor(double& regularization) {
+  const auto started = Clock::now();
+  dual_regularization_ = settings_.regularization;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    std::fill(kkt_.begin(), kkt_.end(), 0.0);
+    for (std::size_t h = 0; h < hess_slot_.size(); ++h)
+      if (hess_slot_[h] >= 0) kkt_[hess_slot_[h]] += hess_[h];
+    for (const JacobianUse& u : jac_uses_) kkt_[u.slot] += u.factor * jac_[u.entry];
+    for (int f = 0; f < nf_; ++f) {
+      double sigma = regularization;
+      if (has_lower_[f]) sigma += zl_[f] / slack_l_[f];
+      if (has_upper_[f]) sigma += zu_[f] / slack_u_[f];
+      kkt_[ldl_.diagonal_slot(f)] += sigma;
+    }
+    for (int i = 0; i < mi_; ++i) kkt_[ldl_.diagonal_slot(nf_ + i)] -= s_[i] / y_[i] + dual_regularization_;
+    for (int e = 0; e < me_; ++e) kkt_[ldl_.diagonal_slot(nf_ + mi_ + e)] -= dual_regularization_;
+    int positive = 0;
+    if (ldl_.factor(kkt_, positive) && positive == nf_) {
+      factor_s_ += seconds_since(started);
+      return true;
+    }
+    regularization = std::max(regularization * 100.0, 1e-8);
+    dual_regularization_ *= 10.0;
+  }
+  factor_s_ += seconds_since(started);
+  return false;
+}
+
+void InteriorPoint::direction(const std::vector<double>& cs, const std::vector<double>& cl,
+                              const std::vector<double>& cu) {
+  const auto started = Clock::now();
+  for (int f = 0; f < nf_; ++f) {
+    double v = -rd_[f];
+    if (has_lower_[f]) v += cl[f] / slack_l_[f];
+    if (has_upper_[f]) v -= cu[f] / slack_u_[f];
+    rhs_[f] = v;
+  }
+  for (int i = 0; i < mi_; ++i) rhs_[nf_ + i] = -rp_i_[i] - cs[i] / y_[i];
+  for (int e = 0; e < me_; ++e) rhs_[nf_ + mi_ + e] = -e_[e];
+  // Solve with the regularized factor, refine against the matrix without the static terms.
+  std::vector<double> sol = rhs_, residual(dim_), product(dim_);
+  ldl_.solve(sol.data());
+  const double rhs_norm = inf_norm(rhs_);
+  for (int step = 0; step < settings_.refinement_steps; ++step) {
+    ldl_.multiply(kkt_, sol.data(), product.data());
+    // kkt_ holds +regularization on the variables' diagonal and -dual_regularization_ on the
+    // rows': the unregularized product removes them.
+    for (int f = 0; f < nf_; ++f) product[f] -= last_regularization_ * sol[f];
+    for (int r = nf_; r < dim_; ++r) product[r] += dual_regularization_ * sol[r];
+    double worst = 0;
+    for (int k = 0; k < dim_; ++k) {
+      residual[k] = rhs_[k] - product[k];
+      worst = std::max(worst, std::abs(residual[k]));
+    }
+    if (worst <= 1e-14 * (1.0 + rhs_norm)) break;
+    ldl_.solve(residual.data());
+    for (int k = 0; k < dim_; ++k) sol[k] += residual[k];
+  }
+  for (int f = 0; f < nf_; ++f) dx_[f] = sol[f];
+  for (int i = 0; i < mi_; ++i) dy_[i] = sol[nf_ + i];
+  for (int e = 0; e < me_; ++e) dw_[e] = sol[nf_ + mi_ + e];
+  // ds = -r_I - J_h dx; dz from the linearized complementarity.
+  for (int i = 0; i < mi_; ++i) ds_[i] = -rp_i_[i];
+  for (const JacobianUse& u : jac_uses_)
+    if (u.constraint < mi_) ds_[u.constraint] -= u.factor * jac_[u.entry] * dx_[u.free_var];
+  for (int f = 0; f < nf_; ++f) {
+    dzl_[f] = has_lower_[f] ? (cl[f] - zl_[f] * dx_[f]) / slack_l_[f] : 0.0;
+    dzu_[f] = has_upper_[f] ? (cu[f] + zu_[f] * dx_[f]) / slack_u_[f] : 0.0;
+  }
+  factor_s_ += seconds_since(started);
+}
+
+double InteriorPoint::unscaled_violation(const std::vector<double>& g) const {
+  double worst = 0;
+  for (int r = 0; r < shape_.num_rows; ++r) {
+    if (finite_bound(shape_.row_upper[r])) worst = std::max(worst, g[r] - shape_.row_upper[r]);
+    if (finite_bound(shape_.row_lower[r])) worst = std::max(worst, shape_.row_lower[r] - g[r]);
+  }
+  return worst;
+}
+
+void InteriorPoint::fill_result(IpmResult& result) const {
+  const int n = shape_.num_variables;
+  result.x = x_;
+  result.row_multipliers.assign(shape_.num_rows, 0.0);
+  for (int i = 0; i < mi_; ++i)
+    result.row_multipliers[ineq_[i].row] += ineq_[i].sign * ineq_[i].scale * y_[i] / cost_scale_;
+  for (int e = 0; e < me_; ++e) result.row_multipliers[eq_[e].row] += eq_[e].scale * w_[e] / cost_scale_;
+  result.lower_bound_multipliers.assign(n, 0.0);
+  result.upper_bound_multipliers.assign(n, 0.0);
+  for (int f = 0; f < nf_; ++f) {
+    result.lower_bound_multipliers[var_of_free_[f]] = zl_[f] / cost_scale_;
+    result.upper_bound_multipliers[var_of_free_[f]] = zu_[f] / cost_scale_;
+  }
+  double objective = 0;
+  for (int j = 0; j < n; ++j) objective += shape_.cost[j] * x_[j];
+  result.objective = objective;
+  result.max_violation = unscaled_violation(g_);
+  result.kkt_dimension = dim_;
+  result.kkt_nonzeros = ldl_.num_slots();
+  result.factor_nonzeros = ldl_.factor_nonzeros();
+  result.analyze_s = analyze_s_;
+  result.factor_s = factor_s_;
+  result.evaluate_s = evaluate_s_;
+}
+
+IpmResult InteriorPoint::run(const std::vector<double>& x0) {
+  const auto started = Clock::now();
+  IpmResult result;
+  classify(x0);
+  g_.assign(shape_.num_rows, 0.0);
+  jac_.assign(shape_.jacobian_rows.size(), 0.0);
+  hess_.assign(shape_.hessian_rows.size(), 0.0);
+  y_.assign(mi_, 0.0);
+  w_.assign(me_, 0.0);
+  if (!evaluate(true)) {
+    result.status = IpmStatus::EvaluationFailure;
+    result.message = "the rows are not finite at the start";
+    fill_result(result);
+    return result;
+  }
+  scale_rows();
+  analyze();
+  h_.assign(mi_, 0.0);
+  e_.assign(me_, 0.0);
+  rd_.assign(nf_, 0.0);
+  rp_i_.assign(mi_, 0.0);
+  slack_l_.assign(nf_, 1.0);
+  slack_u_.assign(nf_, 1.0);
+  rhs_.assign(dim_, 0.0);
+  dx_.assign(nf_, 0.0);
+  dzl_.assign(nf_, 0.0);
+  dzu_.assign(nf_, 0.0);
+  ds_.assign(mi_, 0.0);
+  dy_.assign(mi_, 0.0);
+  dw_.assign(me_, 0.0);
+  // A centred start: every complementarity product equals initial_mu.
+  const double mu0 = settings_.initial_mu;
+  s_.assign(mi_, 0.0);
+  zl_.assign(nf_, 0.0);
+  zu_.assign(nf_, 0.0);
+  residuals();
+  for (int i = 0; i < mi_; ++i) {
+    s_[i] = std::max(-h_[i], settings_.bound_push);
+    y_[i] = mu0 / s_[i];
+  }
+  for (int f = 0; f < nf_; ++f) {
+    if (has_lower_[f]) zl_[f] = mu0 / slack_l_[f];
+    if (has_upper_[f]) zu_[f] = mu0 / slack_u_[f];
+  }
+  if (!evaluate(true)) {
+    result.status = IpmStatus::EvaluationFailure;
+    result.message = "the derivatives are not finite at the start";
+    fill_result(result);
+    return result;
+  }
+  residuals();
+
+  std::vector<double> cs(mi_), cl(nf_), cu(nf_);
+  std::vector<double> dx_aff, ds_aff, dy_aff, dzl_aff, dzu_aff;
+  std::vector<double> x_trial, g_saved;
+  double regularization = settings_.regularization;
+  last_regularization_ = regularization;
+  int stalled = 0;
+  double barrier = settings_.initial_mu;  // the barrier parameter mu of the monotone strategy
+  result.status = IpmStatus::IterationLimit;
+  for (int it = 0;; ++it) {
+    const double mu = mean_complementarity();
+    double max_complementarity = 0;
+    for (int i = 0; i < mi_; ++i) max_complementarity = std::max(max_complementarity, s_[i] * y_[i]);
+    for (int f = 0; f < nf_; ++f) {
+      if (has_lower_[f]) max_complementarity = std::max(max_complementarity, slack_l_[f] * zl_[f]);
+      if (has_upper_[f]) max_complementarity = std::max(max_complementarity, slack_u_[f] * zu_[f]);
+    }
+    IpmIteration rec;
+    rec.iteration = it;
+    for (int j = 0; j < shape_.num_variables; ++j) rec.objective += shape_.cost[j] * x_[j];
+    rec.primal_residual = primal_residual_;
+    rec.dual_residual = dual_residual_;
+    rec.mu = mu;
+    const double tol = settings_.tolerance;
+    if (primal_residual_ <= tol && dual_residual_ <= tol && max_complementarity <= 10 * tol &&
+        unscaled_violation(g_) <= settings_.feasibility_tolerance) {
+      result.history.push_back(rec);
+      result.status = IpmStatus::Solved;
+      break;
+    }
+    if (it >= settings_.max_iterations) {
+      result.history.push_back(rec);
+      result.status = IpmStatus::IterationLimit;
+      break;
+    }
+    if (settings_.max_wall_s > 0 && seconds_since(started) > settings_.max_wall_s) {
+      result.history.push_back(rec);
+      result.status = IpmStatus::TimeLimit;
+      break;
+    }
+    // Divergence tests: multipliers without bound while the rows stay violated (no feasible
+    // point: a Farkas certificate in the limit), or variables without bound (no minimum).
+    double x_max = 0;
+    for (int f = 0; f < nf_; ++f) x_max = std::max(x_max, std::abs(x_[var_of_free_[f]]));
+    if (x_max > 1e15) {
+      result.history.push_back(rec);
+      result.status = IpmStatus::Unbounded;
+      result.message = "the variables grow without bound";
+      break;
+    }
+    if (it >= 20 && primal_residual_ > 1e-6 && std::max(inf_norm(y_), inf_norm(w_)) > 1e12) {
+      result.history.push_back(rec);
+      result.status = IpmStatus::Infeasible;
+      result.message = "the multipliers grow without bound while the rows stay violated";
+      break;
+    }
+
+    last_regularization_ = regularization;
+    if (!factor(regularization)) {
+      result.history.push_back(rec);
+      result.status = IpmStatus::NumericalFailure;
+      result.message = "the KKT matrix could not be factored";
+      break;
+    }
+    last_regularization_ = regularization;
+    rec.regularization = regularization;
+    double sigma = 0;
+    if (settings_.predictor_corrector && complementarity_pairs_ > 0) {
+      // Predictor (affine scaling): sigma = 0.
+      for (int i = 0; i < mi_; ++i) cs[i] = -s_[i] * y_[i];
+      for (int f = 0; f < nf_; ++f) {
+        cl[f] = has_lower_[f] ? -slack_l_[f] * zl_[f] : 0.0;
+        cu[f] = has_upper_[f] ? -slack_u_[f] * zu_[f] : 0.0;
+      }
+      direction(cs, cl, cu);
+      double ap = step_to_boundary(s_, ds_, 1.0, 1.0), ad = step_to_boundary(y_, dy_, 1.0, 1.0);
+      for (int f = 0; f < nf_; ++f) {
+        if (has_lower_[f] && dx_[f] < 0) ap = std::min(ap, -slack_l_[f] / dx_[f]);
+        if (has_upper_[f] && dx_[f] > 0) ap = std::min(ap, slack_u_[f] / dx_[f]);
+      }
+      ad = step_to_boundary(zl_, dzl_, 1.0, ad);
+      ad = step_to_boundary(zu_, dzu_, 1.0, ad);
+      double sum = 0;
+      for (int i = 0; i < mi_; ++i) sum += (s_[i] + ap * ds_[i]) * (y_[i] + ad * dy_[i]);
+      for (int f = 0; f < nf_; ++f) {
+        if (has_lower_[f]) sum += (slack_l_[f] + ap * dx_[f]) * (zl_[f] + ad * dzl_[f]);
+        if (has_upper_[f]) sum += (slack_u_[f] - ap * dx_[f]) * (zu_[f] + ad * dzu_[f]);
+      }
+      const double mu_aff = sum / complementarity_pairs_;
+      sigma = std::clamp(std::pow(mu_aff / std::max(mu, 1e-300), 3.0), 0.0, 1.0);
+      // Corrector: target sigma mu with Mehrotra's second-order term.
+      dx_aff = dx_; ds_aff = ds_; dy_aff = dy_; dzl_aff = dzl_; dzu_aff = dzu_;
+      const double target = sigma * mu;
+      for (int i = 0; i < mi_; ++i) cs[i] = target - s_[i] * y_[i] - ds_aff[i] * dy_aff[i];
+      for (int f = 0; f < nf_; ++f) {
+        cl[f] = has_lower_[f] ? target - slack_l_[f] * zl_[f] - dx_aff[f] * dzl_aff[f] : 0.0;
+        cu[f] = has_upper_[f] ? target - slack_u_[f] * zu_[f] + dx_aff[f] * dzu_aff[f] : 0.0;
+      }
+      direction(cs, cl, cu);
+      barrier = target;
+    } else {
+      // Monotone: Newton steps on the barrier problem of the current mu; mu decreases once
+      // that problem is solved to barrier_accuracy * mu (Ipopt's rule).
+      for (int update = 0; update < 5; ++update) {
+        double centrality = 0;
+        for (int i = 0; i < mi_; ++i) centrality = std::max(centrality, std::abs(s_[i] * y_[i] - barrier));
+        for (int f = 0; f < nf_; ++f) {
+          if (has_lower_[f]) centrality = std::max(centrality, std::abs(slack_l_[f] * zl_[f] - barrier));
+          if (has_upper_[f]) centrality = std::max(centrality, std::abs(slack_u_[f] * zu_[f] - barrier));
+        }
+        const double barrier_error = std::max({primal_residual_, dual_residual_, centrality});
+        if (barrier_error > settings_.barrier_accuracy * barrier || barrier <= settings_.tolerance / 10) break;
+        barrier = std::max(settings_.tolerance / 10, std::min(0.2 * barrier, std::pow(barrier, 1.5)));
+      }
+      for (int i = 0; i < mi_; ++i) cs[i] = barrier - s_[i] * y_[i];
+      for (int f = 0; f < nf_; ++f) {
+        cl[f] = has_lower_[f] ? barrier - slack_l_[f] * zl_[f] : 0.0;
+        cu[f] = has_upper_[f] ? barrier - slack_u_[f] * zu_[f] : 0.0;
+      }
+      direction(cs, cl, cu);
+      sigma = barrier / std::max(mu, 1e-300);
+    }
+    rec.sigma = sigma;
+    const double tau = std::max(settings_.step_to_boundary, 1.0 - barrier);
+    double ap = step_to_boundary(s_, ds_, tau, 1.0);
+    for (int f = 0; f < nf_; ++f) {
+      if (has_lower_[f] && dx_[f] < 0) ap = std::min(ap, -tau * slack_l_[f] / dx_[f]);
+      if (has_upper_[f] && dx_[f] > 0) ap = std::min(ap, tau * slack_u_[f] / dx_[f]);
+    }
+    double ad = step_to_boundary(y_, dy_, tau, 1.0);
+    ad = step_to_boundary(zl_, dzl_, tau, ad);
+    ad = step_to_boundary(zu_, dzu_, tau, ad);
+    if (settings_.common_step) ap = ad = std::min(ap, ad);
+    // Primal step: back off while the rows are not finite (outside g's domain).
+    x_trial = x_;
+    g_saved = g_;
+    bool finite = false;
+    for (int backtrack = 0; backtrack < 30; ++backtrack) {
+      for (int f = 0; f < nf_; ++f) x_[var_of_free_[f]] = x_trial[var_of_free_[f]] + ap * dx_[f];
+      if (evaluate(false)) {
+        finite = true;
+        break;
+      }
+      ap *= 0.5;
+    }
+    if (!finite) {
+      x_ = x_trial;
+      g_ = g_saved;
+      result.history.push_back(rec);
+      result.status = IpmStatus::EvaluationFailure;
+      result.message = "the rows are not finite along the step";
+      break;
+    }
+    for (int i = 0; i < mi_; ++i) s_[i] += ap * ds_[i];
+    for (int i = 0; i < mi_; ++i) y_[i] += ad * dy_[i];
+    for (int e = 0; e < me_; ++e) w_[e] += ad * dw_[e];
+    for (int f = 0; f < nf_; ++f) {
+      zl_[f] += ad * dzl_[f];
+      zu_[f] += ad * dzu_[f];
+    }
+    rec.step_primal = ap;
+    rec.step_dual = ad;
+    result.history.push_back(rec);
+    stalled = (ap < 1e-10 && ad < 1e-10) ? stalled + 1 : 0;
+    if (!evaluate(true)) {
+      result.status = IpmStatus::EvaluationFailure;
+      result.message = "the derivatives are not finite";
+      break;
+    }
+    residuals();
+    // A good step lets the regularization relax again.
+    regularization = std::max(settings_.regularization, regularization / 10.0);
+    if (stalled >= 5) {
+      result.status = IpmStatus::NumericalFailure;
+      result.message = "the step length stays at zero";
+      break;
+    }
+  }
+  result.iterations = static_cast<int>(result.history.size()) - 1;
+  if (result.status != IpmStatus::Solved && result.status != IpmStatus::Infeasible &&
+      result.status != IpmStatus::Unbounded) {
+    // Stopped short of the tolerance (a limit, or a factorization that failed because the
+    // iterate is at the end of its path): the point is still a solution if it is close.
+    double max_complementarity = 0;
+    for (int i = 0; i < mi_; ++i) max_complementarity = std::max(max_complementarity, s_[i] * y_[i]);
+    for (int f = 0; f < nf_; ++f) {
+      if (has_lower_[f]) max_complementarity = std::max(max_complementarity, slack_l_[f] * zl_[f]);
+      if (has_upper_[f]) max_complementarity = std::max(max_complementarity, slack_u_[f] * zu_[f]);
+    }
+    const double acceptable = settings_.acceptable_tolerance;
+    if (primal_residual_ <= acceptable && dual_residual_ <= acceptable && max_complementarity <= acceptable &&
+        unscaled_violation(g_) <= acceptable) {
+      result.message = std::string(to_string(result.status)) + "; the point is solved to the acceptable level";
+      result.status = IpmStatus::SolvedAcceptable;
+    }
+  }
+  if (result.message.empty()) result.message = to_string(result.status);
+  fill_result(result);
+  return result;
+}
+
+}  // namespace
+
+IpmResult solve(const ConvexProgram& program, const std::vector<double>& x0, const IpmSettings& settings) {
+  InteriorPoint solver(program, settings);
+  return solver.run(x0);
+}
+
+}  // namespace uavrelay::ipm

@@ -1,0 +1,84 @@
+// A primal-dual interior-point method for smooth convex programs (convex_program.hpp), in the
+// style of the conic solvers Clarabel and ECOS: an infeasible start, Mehrotra's predictor-
+// corrector, one small explicit KKT system per Newton step,
+//
+//   [ H + Sigma + dw I     J_I^T          J_E^T   ] [dx]   [r_x]
+//   [ J_I             -(S Y^-1 + dc I)     0      ] [dy] = [r_I]
+//   [ J_E                  0            -dc I     ] [dw]   [r_E]
+//
+// regularized to quasi-definite form so that one AMD ordering and one symbolic LDL^T serve the
+// whole solve, with iterative refinement against the unregularized matrix. H is the Lagrangian
+// Hessian, positive semidefinite because every multiplier y of a convex row stays >= 0. Rows are
+// scaled once (largest gradient entry <= max_row_gradient at the start). Private to the library.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ipm/convex_program.hpp"
+
+namespace uavrelay::ipm {
+
+struct IpmSettings {
+  // Converged when the scaled primal and dual residuals and every complementarity product are
+  // below this, and the unscaled primal violation is below feasibility_tolerance.
+  double tolerance = 1e-8;
+  double feasibility_tolerance = 1e-8;
+  int max_iterations = 200;
+  double max_wall_s = 0;  // 0 = no limit; checked before every Newton step
+  // Start: variables pushed this far inside their bounds (relative, as Ipopt's bound_push),
+  // slacks at least this, and every complementarity product equal to initial_mu.
+  double bound_push = 1e-2;
+  double initial_mu = 1e-1;
+  // Fraction of the step to the boundary: max(step_to_boundary, 1 - mu).
+  double step_to_boundary = 0.99;
+  // Static regularization of both diagonal blocks; raised when the inertia is wrong.
+  double regularization = 1e-9;
+  int refinement_steps = 3;
+  double max_row_gradient = 100;
+  // Same step length for primal and dual variables (safer for nonlinear rows).
+  bool common_step = false;
+  // Barrier update: false = monotone (Fiacco-McCormick, as Ipopt's default: mu stays until the
+  // barrier problem is solved to barrier_accuracy * mu, then mu <- min(0.2 mu, mu^1.5));
+  // true = Mehrotra's predictor-corrector (one more solve per step, mu chosen each step).
+  bool predictor_corrector = false;
+  double barrier_accuracy = 10;
+  // Solved to an acceptable level: after a failure, a point within these is returned as solved.
+  double acceptable_tolerance = 1e-6;
+};
+
+enum class IpmStatus { Solved, SolvedAcceptable, IterationLimit, TimeLimit, Infeasible, Unbounded, NumericalFailure, EvaluationFailure };
+const char* to_string(IpmStatus status);
+
+// One Newton step, as Clarabel's and OSQP's per-iteration info.
+struct IpmIteration {
+  int iteration = 0;
+  double objective = 0;            // c^T x (unscaled)
+  double primal_residual = 0;      // scaled, infinity norm
+  double dual_residual = 0;        // scaled, relative
+  double mu = 0;                   // mean complementarity
+  double sigma = 0;                // centering
+  double step_primal = 0, step_dual = 0;
+  double regularization = 0;
+};
+
+struct IpmResult {
+  IpmStatus status = IpmStatus::NumericalFailure;
+  std::string message;
+  std::vector<double> x;            // all variables, fixed ones included
+  // Multipliers in Ipopt's sign convention for L = c^T x + lambda^T g - z_L^T x + z_U^T x.
+  std::vector<double> row_multipliers, lower_bound_multipliers, upper_bound_multipliers;
+  double objective = 0;
+  double max_violation = 0;        // worst unscaled row or bound violation of x
+  int iterations = 0;
+  long kkt_nonzeros = 0, factor_nonzeros = 0;
+  int kkt_dimension = 0;
+  double analyze_s = 0, factor_s = 0, evaluate_s = 0;
+  std::vector<IpmIteration> history;
+};
+
+// Solves from x0 (clipped and pushed inside the bounds). Never throws for a numerical reason;
+// the status says what happened.
+IpmResult solve(const ConvexProgram& program, const std::vector<double>& x0, const IpmSettings& settings);
+
+}  // namespace uavrelay::ipm

@@ -1,0 +1,125 @@
+// SuiteSparse AMD (ordering) and LDL (up-looking simplicial LDL^T) behind QuasiDefiniteLdl.
+#include "ipm/quasidefinite_ldl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+extern "C" {
+#include <amd.h>
+#include <ldl.h>
+}
+
+namespace uavrelay::ipm {
+
+void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std::vector<int>& cols) {
+  dim_ = dim;
+  const std::size_t entries = rows.size();
+  // The pattern in original indices, compressed by column, sorted, without duplicates, with
+  // every diagonal entry: AMD's input (it orders A + A^T and ignores the diagonal).
+  std::vector<std::vector<int>> by_column(dim);
+  for (int i = 0; i < dim; ++i) by_column[i].push_back(i);
+  for (std::size_t e = 0; e < entries; ++e) {
+    const int r = std::min(rows[e], cols[e]), c = std::max(rows[e], cols[e]);
+    if (r < 0 || c >= dim) throw std::invalid_argument("QuasiDefiniteLdl: entry outside the matrix");
+    by_column[c].push_back(r);
+  }
+  std::vector<int> ap(dim + 1, 0), ai;
+  for (int c = 0; c < dim; ++c) {
+    auto& col = by_column[c];
+    std::sort(col.begin(), col.end());
+    col.erase(std::unique(col.begin(), col.end()), col.end());
+    ai.insert(ai.end(), col.begin(), col.end());
+    ap[c + 1] = static_cast<int>(ai.size());
+  }
+  permutation_.assign(dim, 0);
+  double control[AMD_CONTROL], info[AMD_INFO];
+  amd_defaults(control);
+  const int status = amd_order(dim, ap.data(), ai.data(), permutation_.data(), control, info);
+  if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) {
+    // AMD only fails on memory; the identity order is still correct, just slower.
+    std::iota(permutation_.begin(), permutation_.end(), 0);
+  }
+  inverse_permutation_.assign(dim, 0);
+  for (int k = 0; k < dim; ++k) inverse_permutation_[permutation_[k]] = k;
+
+  // The permuted upper triangle: entry (i, j) goes to (min(pi, pj), max(pi, pj)).
+  std::vector<std::vector<std::pair<int, int>>> permuted(dim);  // column -> (row, entry id)
+  auto place = [&](int i, int j, int id) {
+    const int pi = inverse_permutation_[i], pj = inverse_permutation_[j];
+    permuted[std::max(pi, pj)].push_back({std::min(pi, pj), id});
+  };
+  for (int i = 0; i < dim; ++i) place(i, i, -1 - i);  // diagonal ids: -1 - i
+  for (std::size_t e = 0; e < entries; ++e) place(rows[e], cols[e], static_cast<int>(e));
+  column_start_.assign(dim + 1, 0);
+  row_index_.clear();
+  slot_of_entry_.assign(entries, -1);
+  diagonal_slot_.assign(dim, -1);
+  for (int c = 0; c < dim; ++c) {
+    auto& col = permuted[c];
+    std::sort(col.begin(), col.end());
+    for (std::size_t t = 0; t < col.size(); ++t) {
+      if (t == 0 || col[t].first != col[t - 1].first) row_index_.push_back(col[t].first);
+      const int slot = static_cast<int>(row_index_.size()) - 1;
+      if (col[t].second < 0) diagonal_slot_[-1 - col[t].second] = slot;
+      else slot_of_entry_[col[t].second] = slot;
+    }
+    column_start_[c + 1] = static_cast<int>(row_index_.size());
+  }
+
+  factor_column_start_.assign(dim + 1, 0);
+  parent_.assign(dim, 0);
+  column_count_.assign(dim, 0);
+  flag_work_.assign(dim, 0);
+  ldl_symbolic(dim, column_start_.data(), row_index_.data(), factor_column_start_.data(), parent_.data(),
+               column_count_.data(), flag_work_.data(), nullptr, nullptr);
+  factor_nonzeros_ = factor_column_start_[dim];
+  factor_row_index_.assign(std::max<long>(factor_nonzeros_, 1), 0);
+  factor_values_.assign(std::max<long>(factor_nonzeros_, 1), 0.0);
+  pivots_.assign(dim, 0.0);
+  numeric_work_.assign(dim, 0.0);
+  pattern_work_.assign(dim, 0);
+  work_.assign(dim, 0.0);
+}
+
+bool QuasiDefiniteLdl::factor(const std::vector<double>& values, int& positive_pivots) {
+  positive_pivots = 0;
+  // ldl_numeric takes non-const pointers but does not write its input.
+  const int done = ldl_numeric(dim_, column_start_.data(), row_index_.data(), const_cast<double*>(values.data()),
+                               factor_column_start_.data(), parent_.data(), column_count_.data(),
+                               factor_row_index_.data(), factor_values_.data(), pivots_.data(),
+                               numeric_work_.data(), pattern_work_.data(), flag_work_.data(), nullptr, nullptr);
+  if (done != dim_) return false;
+  for (int k = 0; k < dim_; ++k) {
+    if (!std::isfinite(pivots_[k])) return false;
+    if (pivots_[k] > 0) ++positive_pivots;
+  }
+  return true;
+}
+
+void QuasiDefiniteLdl::solve(double* b) const {
+  for (int k = 0; k < dim_; ++k) work_[k] = b[permutation_[k]];
+  ldl_lsolve(dim_, work_.data(), const_cast<int*>(factor_column_start_.data()),
+             const_cast<int*>(factor_row_index_.data()), const_cast<double*>(factor_values_.data()));
+  ldl_dsolve(dim_, work_.data(), const_cast<double*>(pivots_.data()));
+  ldl_ltsolve(dim_, work_.data(), const_cast<int*>(factor_column_start_.data()),
+              const_cast<int*>(factor_row_index_.data()), const_cast<double*>(factor_values_.data()));
+  for (int k = 0; k < dim_; ++k) b[permutation_[k]] = work_[k];
+}
+
+void QuasiDefiniteLdl::multiply(const std::vector<double>& values, const double* x, double* y) const {
+  std::fill(y, y + dim_, 0.0);
+  for (int c = 0; c < dim_; ++c) {
+    const int oc = permutation_[c];
+    for (int t = column_start_[c]; t < column_start_[c + 1]; ++t) {
+      const int orow = permutation_[row_index_[t]];
+      const double v = values[t];
+      y[orow] += v * x[oc];
+      if (orow != oc) y[oc] += v * x[orow];
+    }
+  }
+}
+
+}  // namespace uavrelay::ipm
