@@ -98,6 +98,8 @@ struct Settings {
   double ipm_tolerance = 1e-8;
   // Newton steps per subproblem, at most.
   int ipm_max_iterations = 200;
+  // 1 prints every Newton step of every subproblem to stderr (diagnostics).
+  int ipm_print_level = 0;
 
   // ---- Ipopt (each convex subproblem) ----
   double ipopt_tolerance = 1e-7;

@@ -87,7 +87,8 @@ class InteriorPoint {
   double cost_scale_ = 1;
   QuasiDefiniteLdl ldl_;
   std::vector<double> kkt_, rhs_;
-  double dual_regularization_ = 0, last_regularization_ = 0;
+  double dual_regularization_ = 0, last_regularization_ = 0, linear_residual_ = 0;
+  int regularized_pivots_ = 0;
   // The iterate.
   std::vector<double> x_, s_, y_, w_, zl_, zu_;
   // Evaluations at x_ and the residuals.
@@ -202,6 +203,9 @@ void InteriorPoint::analyze() {
     if (hess_entry[h] >= 0) hess_slot_[h] = ldl_.slot_of_entry()[hess_entry[h]];
   for (std::size_t u = 0; u < jac_uses_.size(); ++u) jac_uses_[u].slot = ldl_.slot_of_entry()[use_entry[u]];
   kkt_.assign(ldl_.num_slots(), 0.0);
+  std::vector<int> signs(dim_, -1);
+  std::fill(signs.begin(), signs.begin() + nf_, 1);
+  ldl_.set_pivot_signs(signs);
   analyze_s_ += seconds_since(started);
 }
 
@@ -260,7 +264,7 @@ double InteriorPoint::mean_complementarity() const {
 }
 
 // Assembles [[H + Sigma + dw, J^T], [J, -(S/Y) - dc]] and factors it; raises the
-// regularization until the inertia is (nf positive, mi + me negative).
+// regularization until the factorization succeeds.
 bool InteriorPoint::factor(double& regularization) {
   const auto started = Clock::now();
   dual_regularization_ = settings_.regularization;
@@ -277,8 +281,12 @@ bool InteriorPoint::factor(double& regularization) {
     }
     for (int i = 0; i < mi_; ++i) kkt_[ldl_.diagonal_slot(nf_ + i)] -= s_[i] / y_[i] + dual_regularization_;
     for (int e = 0; e < me_; ++e) kkt_[ldl_.diagonal_slot(nf_ + mi_ + e)] -= dual_regularization_;
-    int positive = 0;
-    if (ldl_.factor(kkt_, positive) && positive == nf_) {
+    // The program is convex and every y >= 0, so the matrix is quasi-definite in exact
+    // arithmetic: pivots of the wrong sign or nearly zero are rounding, replaced by the
+    // factorization's dynamic regularization and corrected by the refinement in direction().
+    int replaced = 0;
+    if (ldl_.factor(kkt_, settings_.dynamic_threshold, settings_.dynamic_pivot, replaced)) {
+      regularized_pivots_ = replaced;
       factor_s_ += seconds_since(started);
       return true;
     }
@@ -300,11 +308,13 @@ void InteriorPoint::direction(const std::vector<double>& cs, const std::vector<d
   }
   for (int i = 0; i < mi_; ++i) rhs_[nf_ + i] = -rp_i_[i] - cs[i] / y_[i];
   for (int e = 0; e < me_; ++e) rhs_[nf_ + mi_ + e] = -e_[e];
-  // Solve with the regularized factor, refine against the matrix without the static terms.
-  std::vector<double> sol = rhs_, residual(dim_), product(dim_);
+  // Solve with the regularized factor, refine against the matrix without the static terms;
+  // keep the best solution seen (refinement can diverge on a nearly singular matrix).
+  std::vector<double> sol = rhs_, residual(dim_), product(dim_), best;
   ldl_.solve(sol.data());
-  const double rhs_norm = inf_norm(rhs_);
-  for (int step = 0; step < settings_.refinement_steps; ++step) {
+  const double rhs_norm = std::max(inf_norm(rhs_), 1e-300);
+  double best_residual = std::numeric_limits<double>::infinity();
+  for (int step = 0;; ++step) {
     ldl_.multiply(kkt_, sol.data(), product.data());
     // kkt_ holds +regularization on the variables' diagonal and -dual_regularization_ on the
     // rows': the unregularized product removes them.
@@ -315,10 +325,18 @@ void InteriorPoint::direction(const std::vector<double>& cs, const std::vector<d
       residual[k] = rhs_[k] - product[k];
       worst = std::max(worst, std::abs(residual[k]));
     }
-    if (worst <= 1e-14 * (1.0 + rhs_norm)) break;
+    if (worst < best_residual) {
+      best_residual = worst;
+      best = sol;
+    } else {
+      break;  // diverging: keep the best
+    }
+    if (worst <= 1e-14 * rhs_norm || step >= settings_.refinement_steps) break;
     ldl_.solve(residual.data());
     for (int k = 0; k < dim_; ++k) sol[k] += residual[k];
   }
+  sol.swap(best);
+  linear_residual_ = best_residual / rhs_norm;
   for (int f = 0; f < nf_; ++f) dx_[f] = sol[f];
   for (int i = 0; i < mi_; ++i) dy_[i] = sol[nf_ + i];
   for (int e = 0; e < me_; ++e) dw_[e] = sol[nf_ + mi_ + e];
@@ -358,6 +376,11 @@ void InteriorPoint::fill_result(IpmResult& result) const {
   double objective = 0;
   for (int j = 0; j < n; ++j) objective += shape_.cost[j] * x_[j];
   result.objective = objective;
+  result.row_residuals.assign(shape_.num_rows, 0.0);
+  for (int i = 0; i < mi_ && static_cast<int>(rp_i_.size()) == mi_; ++i)
+    result.row_residuals[ineq_[i].row] = std::max(result.row_residuals[ineq_[i].row], std::abs(rp_i_[i]) / ineq_[i].scale);
+  for (int e = 0; e < me_ && static_cast<int>(e_.size()) == me_; ++e)
+    result.row_residuals[eq_[e].row] = std::max(result.row_residuals[eq_[e].row], std::abs(e_[e]) / eq_[e].scale);
   result.max_violation = unscaled_violation(g_);
   result.kkt_dimension = dim_;
   result.kkt_nonzeros = ldl_.num_slots();
@@ -426,6 +449,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   last_regularization_ = regularization;
   int stalled = 0;
   double barrier = settings_.initial_mu;  // the barrier parameter mu of the monotone strategy
+  double penalty = 1.0;                   // the merit function's weight of the row residuals
   result.status = IpmStatus::IterationLimit;
   for (int it = 0;; ++it) {
     const double mu = mean_complementarity();
@@ -530,7 +554,8 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
         }
         const double barrier_error = std::max({primal_residual_, dual_residual_, centrality});
         if (barrier_error > settings_.barrier_accuracy * barrier || barrier <= settings_.tolerance / 10) break;
-        barrier = std::max(settings_.tolerance / 10, std::min(0.2 * barrier, std::pow(barrier, 1.5)));
+        barrier = std::max(settings_.tolerance / 10,
+                           std::min(settings_.barrier_decrease * barrier, std::pow(barrier, settings_.barrier_power)));
       }
       for (int i = 0; i < mi_; ++i) cs[i] = barrier - s_[i] * y_[i];
       for (int f = 0; f < nf_; ++f) {
@@ -541,6 +566,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
       sigma = barrier / std::max(mu, 1e-300);
     }
     rec.sigma = sigma;
+    rec.linear_residual = linear_residual_;
     const double tau = std::max(settings_.step_to_boundary, 1.0 - barrier);
     double ap = step_to_boundary(s_, ds_, tau, 1.0);
     for (int f = 0; f < nf_; ++f) {
@@ -551,16 +577,55 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     ad = step_to_boundary(zl_, dzl_, tau, ad);
     ad = step_to_boundary(zu_, dzu_, tau, ad);
     if (settings_.common_step) ap = ad = std::min(ap, ad);
-    // Primal step: back off while the rows are not finite (outside g's domain).
+    // Primal step: back off while the rows are not finite (outside g's domain), then until
+    // the exact-penalty barrier merit decreases (Armijo), so that a step along a nearly flat
+    // direction cannot trade a tiny objective gain for a large violation of a nonlinear row.
     x_trial = x_;
     g_saved = g_;
-    bool finite = false;
-    for (int backtrack = 0; backtrack < 30; ++backtrack) {
-      for (int f = 0; f < nf_; ++f) x_[var_of_free_[f]] = x_trial[var_of_free_[f]] + ap * dx_[f];
-      if (evaluate(false)) {
-        finite = true;
-        break;
+    const double merit_barrier = settings_.predictor_corrector ? std::max(sigma * mu, 0.0) : barrier;
+    double slope = 0;  // directional derivative of the barrier objective along (dx, ds)
+    for (int f = 0; f < nf_; ++f) {
+      double grad = cost_scale_ * shape_.cost[var_of_free_[f]];
+      if (has_lower_[f]) grad -= merit_barrier / slack_l_[f];
+      if (has_upper_[f]) grad += merit_barrier / slack_u_[f];
+      slope += grad * dx_[f];
+    }
+    for (int i = 0; i < mi_; ++i) slope -= merit_barrier / s_[i] * ds_[i];
+    double violation = 0;
+    for (int i = 0; i < mi_; ++i) violation += std::abs(rp_i_[i]);
+    for (int e = 0; e < me_; ++e) violation += std::abs(e_[e]);
+    if (violation > 0) penalty = std::max(penalty, slope / (0.5 * violation) + 1e-3);
+    const double merit_slope = slope - penalty * violation;
+    auto merit = [&](double alpha, bool at_trial) {
+      double value = 0;
+      for (int f = 0; f < nf_; ++f) {
+        const int j = var_of_free_[f];
+        const double xj = at_trial ? x_[j] : x_trial[j];
+        value += cost_scale_ * shape_.cost[j] * xj;
+        if (has_lower_[f]) value -= merit_barrier * std::log(xj - shape_.x_lower[j]);
+        if (has_upper_[f]) value -= merit_barrier * std::log(shape_.x_upper[j] - xj);
       }
+      const std::vector<double>& g = at_trial ? g_ : g_saved;
+      for (int i = 0; i < mi_; ++i) {
+        const double si = s_[i] + alpha * ds_[i];
+        value -= merit_barrier * std::log(si);
+        value += penalty * std::abs(ineq_[i].sign * (g[ineq_[i].row] - ineq_[i].bound) * ineq_[i].scale + si);
+      }
+      for (int e = 0; e < me_; ++e) value += penalty * std::abs((g[eq_[e].row] - eq_[e].bound) * eq_[e].scale);
+      return value;
+    };
+    const double merit0 = merit(0.0, false);
+    bool finite = false;
+    for (int backtrack = 0; backtrack < 40; ++backtrack) {
+      for (int f = 0; f < nf_; ++f) x_[var_of_free_[f]] = x_trial[var_of_free_[f]] + ap * dx_[f];
+      if (!evaluate(false)) {
+        ap *= 0.5;
+        continue;
+      }
+      finite = true;
+      if (!settings_.merit_line_search || merit_slope >= 0 || backtrack >= settings_.max_backtracks ||
+          merit(ap, true) <= merit0 + 1e-4 * ap * merit_slope)
+        break;
       ap *= 0.5;
     }
     if (!finite) {
@@ -616,6 +681,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   }
   if (result.message.empty()) result.message = to_string(result.status);
   fill_result(result);
+  result.seconds = seconds_since(started);
   return result;
 }
 

@@ -33,8 +33,19 @@ struct IpmSettings {
   // Fraction of the step to the boundary: max(step_to_boundary, 1 - mu).
   double step_to_boundary = 0.99;
   // Static regularization of both diagonal blocks; raised when the inertia is wrong.
-  double regularization = 1e-9;
-  int refinement_steps = 3;
+  double regularization = 1e-10;
+  // Dynamic regularization of the LDL^T: a pivot below dynamic_threshold (or of the wrong
+  // sign) becomes +-dynamic_pivot.
+  double dynamic_threshold = 1e-13;
+  double dynamic_pivot = 1e-8;
+  int refinement_steps = 10;
+  // Halvings of the primal step while the merit function does not decrease enough, at most
+  // (the last one is taken anyway: the barrier keeps the iterate inside).
+  int max_backtracks = 8;
+  bool merit_line_search = false;
+  // Monotone update mu <- min(barrier_decrease mu, mu^barrier_power) (Ipopt: 0.2 and 1.5).
+  double barrier_decrease = 0.2;
+  double barrier_power = 1.5;
   double max_row_gradient = 100;
   // Same step length for primal and dual variables (safer for nonlinear rows).
   bool common_step = false;
@@ -60,6 +71,7 @@ struct IpmIteration {
   double sigma = 0;                // centering
   double step_primal = 0, step_dual = 0;
   double regularization = 0;
+  double linear_residual = 0;      // relative residual of the Newton system after refinement
 };
 
 struct IpmResult {
@@ -70,10 +82,11 @@ struct IpmResult {
   std::vector<double> row_multipliers, lower_bound_multipliers, upper_bound_multipliers;
   double objective = 0;
   double max_violation = 0;        // worst unscaled row or bound violation of x
+  std::vector<double> row_residuals;  // |g - bound + slack| per row, unscaled (where progress stalls)
   int iterations = 0;
   long kkt_nonzeros = 0, factor_nonzeros = 0;
   int kkt_dimension = 0;
-  double analyze_s = 0, factor_s = 0, evaluate_s = 0;
+  double analyze_s = 0, factor_s = 0, evaluate_s = 0, seconds = 0;
   std::vector<IpmIteration> history;
 };
 

@@ -84,17 +84,57 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
   work_.assign(dim, 0.0);
 }
 
-bool QuasiDefiniteLdl::factor(const std::vector<double>& values, int& positive_pivots) {
-  positive_pivots = 0;
-  // ldl_numeric takes non-const pointers but does not write its input.
-  const int done = ldl_numeric(dim_, column_start_.data(), row_index_.data(), const_cast<double*>(values.data()),
-                               factor_column_start_.data(), parent_.data(), column_count_.data(),
-                               factor_row_index_.data(), factor_values_.data(), pivots_.data(),
-                               numeric_work_.data(), pattern_work_.data(), flag_work_.data(), nullptr, nullptr);
-  if (done != dim_) return false;
+void QuasiDefiniteLdl::set_pivot_signs(const std::vector<int>& signs) {
+  pivot_sign_.assign(dim_, 1);
+  for (int k = 0; k < dim_; ++k) pivot_sign_[k] = signs[permutation_[k]] < 0 ? -1 : 1;
+}
+
+// Row k of L comes from a sparse triangular solve with the rows above it; the pattern of that
+// solve is the set of elimination-tree paths from the entries of column k of A (Davis, Direct
+// Methods for Sparse Linear Systems, 2006, ch. 4).
+bool QuasiDefiniteLdl::factor(const std::vector<double>& values, double dynamic_threshold, double dynamic_pivot,
+                              int& regularized_pivots) {
+  regularized_pivots = 0;
+  if (static_cast<int>(pivot_sign_.size()) != dim_) pivot_sign_.assign(dim_, 1);
+  column_fill_.assign(dim_, 0);
+  std::vector<double>& y = numeric_work_;
+  std::vector<int>& pattern = pattern_work_;
+  std::vector<int>& flag = flag_work_;
   for (int k = 0; k < dim_; ++k) {
-    if (!std::isfinite(pivots_[k])) return false;
-    if (pivots_[k] > 0) ++positive_pivots;
+    // Scatter column k of the upper triangle into y and find the pattern of row k of L.
+    y[k] = 0.0;
+    int top = dim_;
+    flag[k] = k;
+    for (int p = column_start_[k]; p < column_start_[k + 1]; ++p) {
+      int i = row_index_[p];
+      y[i] += values[p];
+      int length = 0;
+      for (; flag[i] != k; i = parent_[i]) {
+        pattern[length++] = i;
+        flag[i] = k;
+      }
+      while (length > 0) pattern[--top] = pattern[--length];
+    }
+    double d = y[k];
+    y[k] = 0.0;
+    for (; top < dim_; ++top) {
+      const int i = pattern[top];
+      const double yi = y[i];
+      y[i] = 0.0;
+      const int end = factor_column_start_[i] + column_fill_[i];
+      for (int p = factor_column_start_[i]; p < end; ++p) y[factor_row_index_[p]] -= factor_values_[p] * yi;
+      const double l_ki = yi / pivots_[i];
+      d -= l_ki * yi;
+      factor_row_index_[end] = k;
+      factor_values_[end] = l_ki;
+      ++column_fill_[i];
+    }
+    if (!std::isfinite(d)) return false;
+    if (pivot_sign_[k] * d < dynamic_threshold) {
+      d = pivot_sign_[k] * dynamic_pivot;
+      ++regularized_pivots;
+    }
+    pivots_[k] = d;
   }
   return true;
 }

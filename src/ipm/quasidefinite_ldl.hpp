@@ -23,9 +23,16 @@ class QuasiDefiniteLdl {
   int dimension() const { return dim_; }
   long factor_nonzeros() const { return factor_nonzeros_; }
 
-  // Numeric LDL^T of the matrix with these slot values. False on a zero (or non-finite) pivot.
-  // `positive_pivots` counts the positive entries of D (the inertia's positive part).
-  bool factor(const std::vector<double>& values, int& positive_pivots);
+  // The sign each pivot must have (+1 for the primal block, -1 for the dual block), original
+  // ordering. A pivot of the wrong sign or smaller than dynamic_threshold in magnitude is
+  // replaced by sign * dynamic_pivot (dynamic regularization, as Clarabel's QDLDL variant):
+  // the factor is then of a nearby quasi-definite matrix, and refinement against the true
+  // matrix recovers the accuracy.
+  void set_pivot_signs(const std::vector<int>& signs);
+  // Numeric LDL^T (up-looking, on the symbolic analysis) of the matrix with these slot values.
+  // False on a non-finite value. `regularized_pivots` counts the pivots replaced.
+  bool factor(const std::vector<double>& values, double dynamic_threshold, double dynamic_pivot,
+              int& regularized_pivots);
   // Overwrites b (original ordering) by the solution of (L D L^T) x = b.
   void solve(double* b) const;
   // y = A x for the symmetric matrix with these slot values (original ordering).
@@ -43,7 +50,7 @@ class QuasiDefiniteLdl {
   long factor_nonzeros_ = 0;
   mutable std::vector<double> work_;
   std::vector<double> numeric_work_;
-  std::vector<int> pattern_work_, flag_work_;
+  std::vector<int> pattern_work_, flag_work_, pivot_sign_, column_fill_;
 };
 
 }  // namespace uavrelay::ipm

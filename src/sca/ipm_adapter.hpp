@@ -7,7 +7,10 @@
 
 namespace uavrelay::sca {
 
-SubproblemSolution solve_subproblem_ipm(const ConvexSubproblem& subproblem, const ipm::IpmSettings& settings);
+// print_level 1 prints the interior-point history and the rows with the largest residual to
+// stderr (for diagnosing a subproblem).
+SubproblemSolution solve_subproblem_ipm(const ConvexSubproblem& subproblem, const ipm::IpmSettings& settings,
+                                        int print_level = 0);
 
 // The subproblem as an ipm::ConvexProgram (exposed for the KKT and derivative tests).
 class SubproblemProgram : public ipm::ConvexProgram {

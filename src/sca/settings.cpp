@@ -90,6 +90,7 @@ std::vector<std::string> Settings::validate() const {
   need(std::isfinite(ipm_tolerance) && ipm_tolerance > 0 && ipm_tolerance < 1e-3, "ipm_tolerance",
        "must be in (0, 1e-3)", ipm_tolerance);
   need(ipm_max_iterations >= 1, "ipm_max_iterations", "must be >= 1", ipm_max_iterations);
+  need(ipm_print_level >= 0 && ipm_print_level <= 1, "ipm_print_level", "must be 0 or 1", ipm_print_level);
   need(ipopt_max_iterations >= 1, "ipopt_max_iterations", "must be >= 1", ipopt_max_iterations);
   need(ipopt_print_level >= 0 && ipopt_print_level <= 12, "ipopt_print_level", "must be in 0..12", ipopt_print_level);
   need(min_served >= -1, "min_served", "must be >= 0, or -1 for the max-served count", min_served);
@@ -145,6 +146,7 @@ const std::map<std::string, Setter>& setters() {
       {"backend", [](Settings& s, const std::string& v) { s.backend = backend_from_string(v); }},
       {"ipm_tolerance", [](Settings& s, const std::string& v) { s.ipm_tolerance = parse_double("ipm_tolerance", v); }},
       {"ipm_max_iterations", [](Settings& s, const std::string& v) { s.ipm_max_iterations = parse_int("ipm_max_iterations", v); }},
+      {"ipm_print_level", [](Settings& s, const std::string& v) { s.ipm_print_level = parse_int("ipm_print_level", v); }},
       {"ipopt_tolerance", [](Settings& s, const std::string& v) { s.ipopt_tolerance = parse_double("ipopt_tolerance", v); }},
       {"ipopt_max_iterations", [](Settings& s, const std::string& v) { s.ipopt_max_iterations = parse_int("ipopt_max_iterations", v); }},
       {"ipopt_mu_strategy", [](Settings& s, const std::string& v) {

@@ -239,7 +239,7 @@ class Engine {
       ipm_settings.tolerance = settings_.ipm_tolerance;
       ipm_settings.max_iterations = settings_.ipm_max_iterations;
       if (settings_.time_limit_s > 0) ipm_settings.max_wall_s = std::max(0.01, deadline() - elapsed());
-      step.solution = solve_subproblem_ipm(subproblem, ipm_settings);
+      step.solution = solve_subproblem_ipm(subproblem, ipm_settings, settings_.ipm_print_level);
       // A subproblem the interior-point method cannot solve goes to Ipopt (below).
       if (!step.solution.usable() && !out_of_time()) {
         const SubproblemSolution first = step.solution;
