@@ -19,6 +19,24 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+# The Python module (docs/PYTHON.md), for Debian's /usr/bin/python3 unless Python_EXECUTABLE
+# names another interpreter (a pyenv python3 on PATH would otherwise be found first). ON when
+# pybind11 and that Python's headers are found.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the uavrelay module")
+endif()
+# Python is looked for first: pybind11 alone would insist on it (REQUIRED).
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.6 COMPONENTS Interpreter Development.Module QUIET)
+set(UAVRELAY_PYTHON_DEFAULT OFF)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(UAVRELAY_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(UAVRELAY_BUILD_PYTHON "Build the Python module (build/python/uavrelay)" ${UAVRELAY_PYTHON_DEFAULT})
+
 # The library: everything under src/, public headers under include/uavrelay/.
 file(GLOB_RECURSE UAVRELAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(uavrelay STATIC ${UAVRELAY_SOURCES})
@@ -29,6 +47,10 @@ target_include_directories(uavrelay
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
 # Ipopt is a private dependency: no public header includes it.
 target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PkgConfig::IPOPT)
+# The Python extension is a shared object that links the library in.
+if(UAVRELAY_BUILD_PYTHON)
+  set_target_properties(uavrelay PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # The thin command-line tool.
 file(GLOB UAVRELAY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
@@ -38,6 +60,13 @@ target_compile_options(uavrelay_cli PRIVATE -Wall -Wextra)
 target_link_libraries(uavrelay_cli PRIVATE uavrelay)
 target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11)
 
+if(UAVRELAY_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "UAVRELAY_BUILD_PYTHON needs pybind11 and the headers of ${Python_EXECUTABLE} "
+                        "(Debian: pybind11-dev python3-dev, see scripts/install-deps.sh)")
+  endif()
+  add_subdirectory(python)
+endif()
 if(UAVRELAY_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev googletest   # unit tests
   libbenchmark-dev          # benchmarks
   python3 python3-matplotlib # plots
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python module and its tests
 )
 
 missing=()

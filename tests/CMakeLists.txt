@@ -22,3 +22,24 @@ file(GLOB UAVRELAY_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*
 foreach(f ${UAVRELAY_CLI_TESTS})
   include(${f})
 endforeach()
+
+# Python API tests (tests/python/test_*.py, pytest): one CTest case per file, python_<file>.
+# They import the package from the build tree and run the CLI ($UAVRELAY_CLI) to compare.
+if(UAVRELAY_BUILD_PYTHON)
+  file(GLOB UAVRELAY_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${UAVRELAY_PYTHON_TESTS})
+    get_filename_component(name ${test_file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    add_test(NAME python_${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-${name} ${test_file})
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;UAVRELAY_CLI=$<TARGET_FILE:uavrelay_cli>;UAVRELAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endforeach()
+  # The quickstart example runs and writes its picture.
+  add_test(NAME python_quickstart
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/examples/python/quickstart.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/python_quickstart.png)
+  set_tests_properties(python_quickstart PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endif()

@@ -2,6 +2,7 @@
 // answers that can be known, and every plan it returns passes the evaluator.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "test_support.hpp"
@@ -183,6 +184,30 @@ TEST(MaxServed, TimeLimitStillGivesACertifiedPlan) {
   settings.time_limit_s = 0.2;
   const SolveResult r = solve(s, settings);
   EXPECT_EQ(r.status, SolveStatus::TimeLimit) << r.message;
+  expect_certified(s, r);
+}
+
+TEST(MaxServed, StopFlagEndsTheSolveAfterTheCurrentIterationWithACertifiedPlan) {
+  // The stop flag set from the progress callback of iteration 2: no further subproblem is
+  // solved (certification then costs evaluator calls only), the status says so, and the plan
+  // of the point reached is still certified.
+  // 5 devices with 200-300 Mbit each in 40 slots: not all can be served, about 9 iterations.
+  GeneratorRequest req;
+  req.preset = "paper-default";
+  req.overrides = {{"K", "5"}, {"data_min_mbit", "200"}, {"data_max_mbit", "300"}, {"N", "40"},
+                   {"start_max", "20"}, {"end_min", "20"}, {"end_max", "30"}};
+  const Scenario s = generate_scenario(req);
+  std::atomic<bool> stop{false};
+  const ProgressCallback progress = [&stop](const IterationRecord& record) {
+    if (record.iteration == 2) stop = true;
+  };
+  const SolveResult full = solve(s, quiet_settings(Duplex::FD));
+  ASSERT_GT(full.history.size(), 2u) << "the scenario must need more than 2 iterations";
+  const SolveResult r = solve(s, quiet_settings(Duplex::FD), progress, nullptr, &stop);
+  EXPECT_EQ(r.status, SolveStatus::Interrupted) << r.message;
+  EXPECT_EQ(r.history.size(), 2u) << r.message;
+  EXPECT_NE(r.message.find("stop requested"), std::string::npos) << r.message;
+  EXPECT_STREQ(to_string(r.status), "interrupted");
   expect_certified(s, r);
 }
 

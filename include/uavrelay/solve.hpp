@@ -3,6 +3,7 @@
 // paper Section V by the same engine with some variables fixed.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <utility>
@@ -119,6 +120,7 @@ enum class SolveStatus {
   TooFewServed,        // max-throughput: fewer than min_served devices could be served
   InvalidSettings,     // Settings::validate() failed
   CertificationFailed, // no plan passed the evaluator (a bug: please report)
+  Interrupted,         // the caller's stop flag was set; the certified plan of the best point so far
 };
 const char* to_string(SolveStatus status);
 // True when the result carries a certified plan that can be written.
@@ -158,8 +160,14 @@ using ProgressCallback = std::function<void(const IterationRecord&)>;
 
 // Plans a mission. `start` (optional) is a plan to start max-throughput from instead of
 // solving max-served first.
+// `stop` (optional) lets the caller end a solve early (e.g. on Ctrl-C): it is read between
+// SCA iterations (a running subproblem is not cut short), and may be set from the progress
+// callback or from another thread. Once it is true the solve winds down as at its time limit
+// (no more subproblems; the best point so far is certified, which costs evaluator calls only)
+// and returns SolveStatus::Interrupted with a certified plan.
 SolveResult solve(const Scenario& scenario, const Settings& settings,
-                  const ProgressCallback& progress = {}, const Plan* start = nullptr);
+                  const ProgressCallback& progress = {}, const Plan* start = nullptr,
+                  const std::atomic<bool>* stop = nullptr);
 
 // The history as CSV (one row per iteration, with a header).
 std::string history_to_csv(const std::vector<IterationRecord>& history);

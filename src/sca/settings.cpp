@@ -37,13 +37,15 @@ const char* to_string(SolveStatus status) {
     case SolveStatus::TooFewServed: return "too-few-served";
     case SolveStatus::InvalidSettings: return "invalid-settings";
     case SolveStatus::CertificationFailed: return "certification-failed";
+    case SolveStatus::Interrupted: return "interrupted";
   }
   return "?";
 }
 
 bool has_certified_plan(SolveStatus status) {
   return status == SolveStatus::Converged || status == SolveStatus::IterationLimit ||
-         status == SolveStatus::TimeLimit || status == SolveStatus::SubproblemFailed;
+         status == SolveStatus::TimeLimit || status == SolveStatus::SubproblemFailed ||
+         status == SolveStatus::Interrupted;
 }
 
 std::vector<std::string> Settings::validate() const {

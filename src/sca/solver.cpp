@@ -36,8 +36,9 @@ double sum_slots(const std::vector<double>& v) { return std::accumulate(v.begin(
 // Everything one solve shares: the data, the clock, the history.
 class Engine {
  public:
-  Engine(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress)
-      : scenario_(scenario), settings_(settings), progress_(progress),
+  Engine(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
+         const std::atomic<bool>* stop)
+      : scenario_(scenario), settings_(settings), progress_(progress), stop_(stop),
         problem_(make_scaled_problem(scenario, settings.duplex)) {
     for (int k = 0; k < problem_.num_devices; ++k)
       servable_.push_back(problem_.windows[k].uplink_length() > 0 && problem_.windows[k].downlink_length() > 0);
@@ -52,7 +53,12 @@ class Engine {
   // deadline, a fraction of the limit, so that certification always has time left.
   void set_deadline_fraction(double fraction) { deadline_fraction_ = fraction; }
   double deadline() const { return settings_.time_limit_s * deadline_fraction_; }
-  bool out_of_time() const { return settings_.time_limit_s > 0 && elapsed() >= deadline(); }
+  // A stop request (solve()'s `stop`) ends the solve the way the time limit does.
+  bool stop_requested() const { return stop_ != nullptr && stop_->load(std::memory_order_relaxed); }
+  std::string stop_reason() const { return stop_requested() ? "stop requested" : "time limit reached"; }
+  bool out_of_time() const {
+    return (settings_.time_limit_s > 0 && elapsed() >= deadline()) || stop_requested();
+  }
 
   // What every subproblem of this solve shares: the method's fixed variables, the variants.
   SubproblemSpec base_spec(const std::vector<bool>& active) const {
@@ -364,6 +370,7 @@ class Engine {
   const Scenario& scenario_;
   const Settings& settings_;
   const ProgressCallback& progress_;
+  const std::atomic<bool>* stop_;
   ScaledProblem problem_;
   std::vector<bool> servable_;
   Stopwatch clock_;
@@ -490,7 +497,7 @@ Certified certify(Engine& engine, const Iterate& point, bool throughput, std::os
         }
       }
       if (dropped > 0) {
-        notes << "time limit: dropped " << dropped << " devices short of their data; ";
+        notes << engine.stop_reason() << ": dropped " << dropped << " devices short of their data; ";
         continue;
       }
     }
@@ -548,7 +555,7 @@ PhaseResult max_served_loop(Engine& engine) {
   for (int it = 1; it <= settings.max_iterations; ++it) {
     if (engine.out_of_time()) {
       result.status = SolveStatus::TimeLimit;
-      result.message = "time limit reached after " + std::to_string(it - 1) + " SCA iterations";
+      result.message = engine.stop_reason() + " after " + std::to_string(it - 1) + " SCA iterations";
       break;
     }
     SubproblemSpec spec = engine.base_spec(active);
@@ -612,7 +619,7 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
   for (int it = 1; it <= settings.max_iterations; ++it) {
     if (engine.out_of_time()) {
       result.status = SolveStatus::TimeLimit;
-      result.message = "time limit reached in the throughput phase";
+      result.message = engine.stop_reason() + " in the throughput phase";
       break;
     }
     SubproblemSpec spec = engine.base_spec(active);
@@ -652,6 +659,10 @@ std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active)
 void finish(SolveResult& result, Engine& engine, double seconds) {
   while (result.message.size() >= 2 && result.message.compare(result.message.size() - 2, 2, "; ") == 0)
     result.message.resize(result.message.size() - 2);
+  if (engine.stop_requested() && has_certified_plan(result.status)) {
+    result.status = SolveStatus::Interrupted;
+    if (result.message.find("stop requested") == std::string::npos) result.message = "stop requested; " + result.message;
+  }
   result.history = engine.history();
   result.sca_iterations = static_cast<int>(result.history.size());
   result.ipopt_iterations = engine.ipopt_iterations();
@@ -666,7 +677,7 @@ void finish(SolveResult& result, Engine& engine, double seconds) {
 }  // namespace
 
 SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
-                  const Plan* start) {
+                  const Plan* start, const std::atomic<bool>* stop) {
   SolveResult result;
   const std::vector<std::string> bad = settings.validate();
   if (!bad.empty()) {
@@ -675,7 +686,7 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     return result;
   }
   require_valid(scenario);
-  Engine engine(scenario, settings, progress);
+  Engine engine(scenario, settings, progress, stop);
   std::ostringstream notes;
 
   // ---- max-served (Algorithm 1 / 2), or the start of max-throughput ----
