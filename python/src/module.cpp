@@ -435,6 +435,9 @@ PYBIND11_MODULE(_uavrelay, m) {
       .def_static("from_json", &scenario_from_json_text, py::arg("text"), "Parses a uavrelay-scenario/1 JSON text")
       .def("to_json", &scenario_to_json_text, "The scenario as JSON text (deterministic)")
       .def("write", &write_scenario, py::arg("path"), "Writes the scenario's JSON file")
+      // Pickled as its JSON text (for multiprocessing).
+      .def(py::pickle([](const Scenario& s) { return py::make_tuple(scenario_to_json_text(s)); },
+                      [](const py::tuple& t) { return scenario_from_json_text(t[0].cast<std::string>()); }))
       .def_readonly("name", &Scenario::name)
       .def_property_readonly("num_devices", &Scenario::num_devices, "K")
       .def_readonly("num_slots", &Scenario::slots, "N")
@@ -479,6 +482,8 @@ PYBIND11_MODULE(_uavrelay, m) {
       .def_static("from_json", &plan_from_json_text, py::arg("text"), "Parses a uavrelay-plan/1 JSON text")
       .def("to_json", &plan_to_json_text, "The plan as JSON text (deterministic)")
       .def("write", &write_plan, py::arg("path"), "Writes the plan's JSON file")
+      .def(py::pickle([](const Plan& p) { return py::make_tuple(plan_to_json_text(p)); },
+                      [](const py::tuple& t) { return plan_from_json_text(t[0].cast<std::string>()); }))
       .def("copy", [](const Plan& p) { return p; })
       .def("__copy__", [](const Plan& p) { return p; })
       .def("__deepcopy__", [](const Plan& p, py::dict) { return p; }, py::arg("memo"))

@@ -2,6 +2,7 @@
 CLI's --json dicts (the library's own report code), with numpy arrays for simulate."""
 
 import json
+import pickle
 
 import numpy as np
 import pytest
@@ -126,3 +127,13 @@ def test_simulate_options_are_checked(tiny):
         uavrelay.simulate(tiny, plan, trials=10, seed=-3)
     rayleigh = uavrelay.simulate(tiny, plan, trials=10, rician_k_db=float("-inf"))
     assert rayleigh["rician_k"] == 0.0 and rayleigh["rician_k_db"] is None
+
+
+def test_scenarios_and_plans_pickle_through_their_json(tiny, tiny_fd):
+    # multiprocessing sends arguments pickled: the copy must be the same scenario and plan.
+    scenario = pickle.loads(pickle.dumps(tiny))
+    assert scenario.to_json() == tiny.to_json()
+    plan = pickle.loads(pickle.dumps(tiny_fd.plan))
+    assert plan.to_json() == tiny_fd.plan.to_json()
+    np.testing.assert_array_equal(plan.trajectory, tiny_fd.plan.trajectory)
+    assert uavrelay.evaluate(scenario, plan) == tiny_fd.evaluation

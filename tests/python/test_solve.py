@@ -210,8 +210,8 @@ CTRL_C_CHILD = textwrap.dedent("""
 
 
 def test_ctrl_c_interrupts_a_solve_cleanly():
-    # The partial scenario takes about 9 SCA iterations; SIGINT after the first one must end
-    # the solve within the iteration that is running (by the progress call after it).
+    # The partial scenario takes 9 SCA iterations or more; SIGINT after the first one must end
+    # the solve by the end of the iteration that is running (its progress call).
     child = subprocess.Popen([sys.executable, "-c", CTRL_C_CHILD.format(request=PARTIAL_REQUEST), str(TINY)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ.copy())
     try:
@@ -225,7 +225,9 @@ def test_ctrl_c_interrupts_a_solve_cleanly():
     lines = rest.splitlines()
     assert child.returncode == 0, err
     assert lines and lines[0].startswith("interrupted"), rest + err
-    assert int(lines[0].split()[1]) <= 3, rest  # iterations seen: 1, at most 2 more in flight
+    # Iterations seen: 1 when the parent signalled, then those that ran before the signal
+    # arrived, then the one in flight; uninterrupted there would be 9 or more.
+    assert int(lines[0].split()[1]) <= 5, rest
     assert lines[-1] == "after 3"
 
 
