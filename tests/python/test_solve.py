@@ -73,7 +73,6 @@ def test_result_record(tiny_fd):
         "iteration", "phase", "objective", "lambda_sum", "penalty", "mu", "served_rounded", "max_violation",
         "subproblem_status", "ipopt_iterations", "approximate_s", "solve_s", "evaluate_s", "elapsed_s"]
     assert r.solve_s > 0
-    assert not hasattr(r, "upper_bound")  # not in the library yet (docs/PYTHON.md)
 
 
 def test_max_throughput_serves_at_least_the_max_served_count(tiny):
