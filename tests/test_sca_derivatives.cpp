@@ -6,8 +6,10 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <tuple>
 
 #include "sca/formulation.hpp"
+#include "sca/ipm_adapter.hpp"
 #include "sca/ipopt_adapter.hpp"
 #include "test_support.hpp"
 #include "uavrelay/plan.hpp"
@@ -243,6 +245,58 @@ TEST_P(SubproblemDerivatives, EveryRowIsConvexOnItsFeasibleSide) {
       EXPECT_TRUE(positive_semidefinite(m, 1e-9 * std::max(1.0, scale)))
           << sub.row_name(row) << " is not convex on its feasible side (trial " << trial << ")";
     }
+  }
+}
+
+TEST_P(SubproblemDerivatives, InteriorPointMatchesIpoptAndMeetsTheKktConditions) {
+  // The interior-point backend and Ipopt solve the same convex subproblem to the same optimum,
+  // and the interior-point answer satisfies the KKT conditions with its own multipliers:
+  // c + J^T lambda - z_L + z_U = 0, lambda of a row g <= u is >= 0 and vanishes when the row is
+  // slack, and x is feasible.
+  const Variant v = GetParam();
+  const Scenario s = small_instance(3, 10);
+  const ScaledProblem p = make_scaled_problem(s, v.duplex);
+  const SubproblemSpec spec = variant_spec(v);
+  ConvexSubproblem sub(p, spec, busy_point(p, s));
+  const SubproblemSolution ours = solve_subproblem_ipm(sub, ipm::IpmSettings{});
+  ASSERT_TRUE(ours.usable()) << ours.status;
+  const SubproblemSolution ref = solve_subproblem(sub, IpoptOptions{});
+  ASSERT_TRUE(ref.usable()) << ref.status;
+  // Both stop at a relative tolerance of about 1e-7..1e-8 on objectives of order 1..10.
+  EXPECT_NEAR(ours.objective, ref.objective, 1e-5 * std::max(1.0, std::abs(ref.objective)));
+  EXPECT_LE(ours.max_violation, 1e-7);
+
+  const std::vector<double>& x = ours.solution.x;
+  const std::vector<double>& lambda = ours.solution.constraint_multipliers;
+  std::vector<double> xl, xu, gl, gu, c;
+  sub.bounds(xl, xu, gl, gu);
+  sub.objective_gradient(c);
+  struct Rows : Sink {
+    std::vector<double> g;
+    std::vector<std::tuple<int, int, double>> jac;
+    void value(int row, double v) override {
+      if (row >= static_cast<int>(g.size())) g.resize(row + 1);
+      g[row] = v;
+    }
+    void jacobian(int row, int col, double v) override { jac.emplace_back(row, col, v); }
+  } rows;
+  sub.traverse(x.data(), rows);
+  std::vector<double> stationarity = c;
+  for (const auto& [row, col, value] : rows.jac) stationarity[col] += lambda[row] * value;
+  double lambda_max = 1;
+  for (double l : lambda) lambda_max = std::max(lambda_max, std::abs(l));
+  for (int j = 0; j < sub.num_variables(); ++j) {
+    if (xl[j] == xu[j]) continue;  // fixed: its multiplier is free
+    stationarity[j] += -ours.solution.bound_lower_multipliers[j] + ours.solution.bound_upper_multipliers[j];
+    // Relative to the multipliers' size: the solver's scaled dual tolerance is 1e-8.
+    EXPECT_NEAR(stationarity[j], 0.0, 1e-5 * lambda_max) << "variable " << j;
+  }
+  for (int r = 0; r < sub.num_constraints(); ++r) {
+    const bool upper_only = gu[r] < 1e19 && gl[r] <= -1e19;
+    if (!upper_only) continue;
+    EXPECT_GE(lambda[r], -1e-9) << sub.row_name(r);
+    // Complementarity: lambda (u - g) ~ 0 (the solver stops at products of 1e-7).
+    EXPECT_LE(lambda[r] * (gu[r] - rows.g[r]), 1e-5) << sub.row_name(r);
   }
 }
 

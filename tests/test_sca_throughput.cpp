@@ -167,3 +167,44 @@ TEST(MaxThroughput, TooManyRequiredGivesTooFewServedWithTheBestCount) {
 }
 
 }  // namespace
+
+namespace {
+
+// The interior-point backend (default) and the Ipopt reference certify the same served count on
+// every objective and method; their throughputs agree to the SCA's stopping tolerance.
+TEST(Backends, InteriorPointAndIpoptCertifyTheSameServedCount) {
+  struct Case { Duplex duplex; Objective objective; Method method; };
+  const Case cases[] = {
+      {Duplex::FD, Objective::MaxServed, Method::SCA},
+      {Duplex::HD, Objective::MaxServed, Method::SCA},
+      {Duplex::FD, Objective::MaxThroughput, Method::SCA},
+      {Duplex::HD, Objective::MaxServed, Method::FixedTrajectory},
+      {Duplex::FD, Objective::MaxServed, Method::FixedResources},
+  };
+  // Data sizes 40-120 Mbit: not every device of 4 fits, so the served count is a real decision.
+  const Scenario s = small_random(11, "40", "120");
+  for (const Case& c : cases) {
+    SolveResult by[2];
+    for (int b = 0; b < 2; ++b) {
+      Settings settings;
+      settings.duplex = c.duplex;
+      settings.objective = c.objective;
+      settings.method = c.method;
+      settings.backend = b == 0 ? Backend::InteriorPoint : Backend::Ipopt;
+      by[b] = solve(s, settings);
+      expect_valid(s, by[b]);
+    }
+    const std::string what = std::string(to_string(c.duplex)) + " " + to_string(c.objective) + " " + to_string(c.method);
+    EXPECT_EQ(by[0].evaluation.served, by[1].evaluation.served) << what;
+    if (c.objective == Objective::MaxThroughput) {
+      // Both stop when the objective changes by < 1e-4 relative per iteration; 1 % covers
+      // the different paths two solvers take to that point.
+      EXPECT_NEAR(by[0].evaluation.total_throughput_bits, by[1].evaluation.total_throughput_bits,
+                  1e-2 * by[1].evaluation.total_throughput_bits) << what;
+    }
+    // The interior-point backend solved its subproblems itself (no Ipopt fallback here).
+    for (const auto& it : by[0].history) EXPECT_EQ(it.subproblem_status.rfind("ipm:", 0), 0u) << what << ": " << it.subproblem_status;
+  }
+}
+
+}  // namespace

@@ -450,6 +450,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   int stalled = 0;
   double barrier = settings_.initial_mu;  // the barrier parameter mu of the monotone strategy
   double penalty = 1.0;                   // the merit function's weight of the row residuals
+  double start_objective = 0;
   result.status = IpmStatus::IterationLimit;
   for (int it = 0;; ++it) {
     const double mu = mean_complementarity();
@@ -486,10 +487,11 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     // point: a Farkas certificate in the limit), or variables without bound (no minimum).
     double x_max = 0;
     for (int f = 0; f < nf_; ++f) x_max = std::max(x_max, std::abs(x_[var_of_free_[f]]));
-    if (x_max > 1e15) {
+    if (it == 0) start_objective = rec.objective;
+    if (x_max > 1e15 || rec.objective < start_objective - 1e12 * (1 + std::abs(start_objective))) {
       result.history.push_back(rec);
       result.status = IpmStatus::Unbounded;
-      result.message = "the variables grow without bound";
+      result.message = "the variables or the objective grow without bound";
       break;
     }
     if (it >= 20 && primal_residual_ > 1e-6 && std::max(inf_norm(y_), inf_norm(w_)) > 1e12) {

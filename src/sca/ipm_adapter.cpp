@@ -130,7 +130,7 @@ SubproblemSolution solve_subproblem_ipm(const ConvexSubproblem& sub, const ipm::
     out.outcome = outcome_of(r.status);
     out.status = std::string("ipm:") + ipm::to_string(r.status) + (retried ? " (attempt 2)" : "");
     out.iterations = r.iterations;
-    out.objective = r.objective;
+    out.objective = sub.objective(r.x.data());  // with the constant of the linearized penalty
     out.max_violation = r.max_violation;
     out.solution.x = r.x;
     out.solution.constraint_multipliers = r.row_multipliers;
