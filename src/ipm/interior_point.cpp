@@ -451,8 +451,12 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   double barrier = settings_.initial_mu;  // the barrier parameter mu of the monotone strategy
   double penalty = 1.0;                   // the merit function's weight of the row residuals
   double start_objective = 0;
+  double slowest_step = 0;
   result.status = IpmStatus::IterationLimit;
+  auto step_started = Clock::now();
   for (int it = 0;; ++it) {
+    if (it > 0) slowest_step = std::max(slowest_step, seconds_since(step_started));
+    step_started = Clock::now();
     const double mu = mean_complementarity();
     double max_complementarity = 0;
     for (int i = 0; i < mi_; ++i) max_complementarity = std::max(max_complementarity, s_[i] * y_[i]);
@@ -478,7 +482,11 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
       result.status = IpmStatus::IterationLimit;
       break;
     }
-    if (settings_.max_wall_s > 0 && seconds_since(started) > settings_.max_wall_s) {
+    // The limit holds before a step that would overrun it: the first step's cost is predicted
+    // from the factor's operation count (at 5e8 flop/s, slower than this machine does it),
+    // later ones from the slowest step so far.
+    const double step_estimate = it == 0 ? 2.0 * ldl_.factor_flops() / 5e8 : slowest_step;
+    if (settings_.max_wall_s > 0 && seconds_since(started) + step_estimate > settings_.max_wall_s) {
       result.history.push_back(rec);
       result.status = IpmStatus::TimeLimit;
       break;

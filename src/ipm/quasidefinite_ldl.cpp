@@ -37,6 +37,11 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
   permutation_.assign(dim, 0);
   double control[AMD_CONTROL], info[AMD_INFO];
   amd_defaults(control);
+  // Rows with more than AMD_DENSE * sqrt(dim) entries are ordered last. A slot's bandwidth,
+  // power and cache rows touch every device (K entries); with AMD's default (10) they are not
+  // "dense" below K ~ 10 sqrt(dim) and AMD's cost grows with their degree squared (72 s at
+  // K 5000). At 1 they go last, where they form a small dense block.
+  control[AMD_DENSE] = 1.0;
   const int status = amd_order(dim, ap.data(), ai.data(), permutation_.data(), control, info);
   if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) {
     // AMD only fails on memory; the identity order is still correct, just slower.
@@ -76,6 +81,8 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
   ldl_symbolic(dim, column_start_.data(), row_index_.data(), factor_column_start_.data(), parent_.data(),
                column_count_.data(), flag_work_.data(), nullptr, nullptr);
   factor_nonzeros_ = factor_column_start_[dim];
+  factor_flops_ = 0;
+  for (int k = 0; k < dim; ++k) factor_flops_ += static_cast<double>(column_count_[k]) * column_count_[k];
   factor_row_index_.assign(std::max<long>(factor_nonzeros_, 1), 0);
   factor_values_.assign(std::max<long>(factor_nonzeros_, 1), 0.0);
   pivots_.assign(dim, 0.0);

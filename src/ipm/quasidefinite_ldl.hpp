@@ -22,6 +22,9 @@ class QuasiDefiniteLdl {
   int num_slots() const { return static_cast<int>(row_index_.size()); }
   int dimension() const { return dim_; }
   long factor_nonzeros() const { return factor_nonzeros_; }
+  // Floating-point operations of one numeric factorization (sum of squared column counts),
+  // known after analyze(): what a time limit needs to predict the cost of a Newton step.
+  double factor_flops() const { return factor_flops_; }
 
   // The sign each pivot must have (+1 for the primal block, -1 for the dual block), original
   // ordering. A pivot of the wrong sign or smaller than dynamic_threshold in magnitude is
@@ -48,6 +51,7 @@ class QuasiDefiniteLdl {
   std::vector<int> factor_column_start_, parent_, column_count_, factor_row_index_;
   std::vector<double> factor_values_, pivots_;
   long factor_nonzeros_ = 0;
+  double factor_flops_ = 0;
   mutable std::vector<double> work_;
   std::vector<double> numeric_work_;
   std::vector<int> pattern_work_, flag_work_, pivot_sign_, column_fill_;

@@ -580,7 +580,7 @@ PhaseResult max_served_loop(Engine& engine) {
     Engine::Step step = engine.iterate(spec, point, penalized ? "penalty" : "relax", &warm);
     if (!step.ok) {
       result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
-      result.message = "Ipopt: " + step.solution.status + " at SCA iteration " + std::to_string(it);
+      result.message = "subproblem: " + step.solution.status + " at SCA iteration " + std::to_string(it);
       break;
     }
     point = step.next;
@@ -648,7 +648,7 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
     Engine::Step step = engine.iterate(spec, point, "throughput", &warm);
     if (!step.ok) {
       result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
-      result.message = "Ipopt: " + step.solution.status + " in the throughput phase";
+      result.message = "subproblem: " + step.solution.status + " in the throughput phase";
       break;
     }
     point = step.next;
