@@ -15,6 +15,7 @@ option(UAVRELAY_BUILD_EXAMPLES "Build the examples" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
@@ -27,8 +28,8 @@ target_include_directories(uavrelay
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
-# Ipopt is a private dependency: no public header includes it.
-target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PkgConfig::IPOPT)
+# Ipopt and CBC are private dependencies: no public header includes them.
+target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PkgConfig::IPOPT PkgConfig::CBC)
 
 # The thin command-line tool.
 file(GLOB UAVRELAY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)

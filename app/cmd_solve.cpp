@@ -37,6 +37,16 @@ std::string provenance(const Settings& settings, const SolveResult& result) {
   p["sca_iterations"] = result.sca_iterations;
   p["ipopt_iterations"] = result.ipopt_iterations;
   p["min_served"] = result.min_served;
+  if (result.upper_bound >= 0) {
+    p["upper_bound"] = result.upper_bound;
+    p["gap"] = result.gap;
+    p["bound_method"] = result.bound_method;
+    p["bound_s"] = result.bound_s;
+  }
+  if (result.throughput_upper_bound_mbit >= 0) {
+    p["throughput_upper_bound_mbit"] = result.throughput_upper_bound_mbit;
+    p["throughput_gap_mbit"] = result.throughput_gap_mbit;
+  }
   nlohmann::ordered_json s;
   s["duplex"] = to_string(settings.duplex);
   s["objective"] = to_string(settings.objective);
@@ -50,6 +60,7 @@ std::string provenance(const Settings& settings, const SolveResult& result) {
   s["balanced_product_split"] = settings.balanced_product_split;
   s["running_sum_cache"] = settings.running_sum_cache;
   s["warm_start"] = settings.warm_start;
+  s["compute_bound"] = settings.compute_bound;
   s["time_limit_s"] = settings.time_limit_s;
   p["settings"] = s;
   return p.dump();
@@ -63,6 +74,11 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
   std::printf("%-22s %d / %d\n", "served", r.evaluation.served, scenario.num_devices());
   std::printf("%-22s %.3f Mbit\n", "served throughput", r.evaluation.served_throughput_bits / 1e6);
   std::printf("%-22s %.3f Mbit\n", "total throughput", r.evaluation.total_throughput_bits / 1e6);
+  if (r.upper_bound >= 0)
+    std::printf("%-22s %d (gap %d; %s, %.2f s)\n", "upper bound", r.upper_bound, r.gap, r.bound_method.c_str(), r.bound_s);
+  if (r.throughput_upper_bound_mbit >= 0)
+    std::printf("%-22s %.3f Mbit (gap %.3f Mbit)\n", "throughput bound", r.throughput_upper_bound_mbit,
+                r.throughput_gap_mbit);
   if (settings.objective == Objective::MaxThroughput) {
     std::printf("%-22s %d\n", "min served", r.min_served);
     std::printf("%-22s %.3f Mbit (max-served start)\n", "start throughput", r.start_total_throughput_mbit);

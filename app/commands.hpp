@@ -21,6 +21,7 @@ void register_evaluate(CLI::App& app, int& exit_code);
 void register_solve(CLI::App& app, int& exit_code);
 void register_simulate(CLI::App& app, int& exit_code);
 void register_sweep(CLI::App& app, int& exit_code);  // sweep, merge, plot
+void register_bound(CLI::App& app, int& exit_code);
 
 // Runs `body`, turning uavrelay::InputError and file errors into messages on stderr and
 // kExitBadInput. Every subcommand wraps its work in it.

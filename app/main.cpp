@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   register_solve(app, exit_code);
   register_simulate(app, exit_code);
   register_sweep(app, exit_code);
+  register_bound(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

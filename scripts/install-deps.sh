@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   coinor-libipopt-dev       # Ipopt 3.11 (interior point NLP solver, with MUMPS)
+  coinor-libcbc-dev         # CBC (MILP) for the upper bound of `uavrelay bound`
   nlohmann-json3-dev        # JSON reading and writing
   libcli11-dev              # command-line parsing
   libgtest-dev googletest   # unit tests

@@ -6,8 +6,8 @@
 set(_solve_expect sh ${CMAKE_CURRENT_LIST_DIR}/expect_exit.sh)
 set(_solve_tiny ${UAVRELAY_SCENARIOS}/example-tiny.json)
 
-# The chain of one good case: solve (exit 0; the summary says all 3 served, converged, and the
-# problem line matches $problem_re), then evaluate the written plan (exit 0, "VALID plan").
+# The chain of one good case: solve (exit 0; the summary says all 3 served, converged or optimal
+# (the upper bound is 3), and the problem line matches $problem_re), then evaluate the written plan (exit 0, "VALID plan").
 #   sh -c CHAIN EXE DIR NAME SCENARIO PROBLEM_RE [solve args...]
 set(_solve_chain [=[
 exe=$0; dir=$1; name=$2; scenario=$3; problem_re=$4; shift 4
@@ -16,7 +16,7 @@ rm -f "$plan" "$dir/cli_solve_$name.iterations.csv"
 out=$("$exe" solve "$scenario" -o "$plan" --log "$dir/cli_solve_$name.iterations.csv" "$@" 2>&1); code=$?
 printf '%s\n' "$out"
 if [ "$code" -ne 0 ]; then echo "cli_solve: solve exit code $code, expected 0" >&2; exit 1; fi
-for re in 'served +3 / 3' 'status +converged' "$problem_re"; do
+for re in 'served +3 / 3' 'status +(converged|optimal)' "$problem_re"; do
   if ! printf '%s\n' "$out" | grep -Eq -- "$re"; then
     echo "cli_solve: solve output does not match /$re/" >&2; exit 1
   fi

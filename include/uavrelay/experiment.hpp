@@ -107,6 +107,9 @@ struct ResultRow {
   std::optional<int> served;
   std::optional<double> served_throughput_mbit, total_throughput_mbit;
   int min_served = 0;              // max-throughput: the served count required
+  // The upper bound on the served count (docs/BOUND.md); unset when not computed (the
+  // solver setting compute_bound = false, or a results file from before the column).
+  std::optional<int> upper_bound;
   std::string status;              // solver status, or "crashed", "killed-timeout", "error"
   int sca_iterations = 0, ipopt_iterations = 0;
   double solve_s = 0;              // the solver's time

@@ -82,6 +82,12 @@ struct Settings {
   // Start each Ipopt solve from the previous subproblem's primal-dual solution.
   bool warm_start = false;
 
+  // ---- The upper bound (docs/BOUND.md) ----
+  // Compute the bound first (SolveResult::upper_bound, gap); max-served then stops with
+  // status Optimal as soon as its certified plan serves that many. Its time counts against
+  // time_limit_s (it gets at most a fifth of it).
+  bool compute_bound = true;
+
   // ---- Ipopt (each convex subproblem) ----
   double ipopt_tolerance = 1e-7;
   int ipopt_max_iterations = 1000;
@@ -112,6 +118,7 @@ std::vector<std::string> setting_keys();
 
 enum class SolveStatus {
   Converged,           // the outer loop met its convergence test; the plan is certified
+  Optimal,             // max-served: the certified plan serves as many as the upper bound
   IterationLimit,      // max_iterations reached; the certified plan of the last point
   TimeLimit,           // time_limit_s reached; the certified plan of the best point so far
   SubproblemFailed,    // Ipopt failed on a subproblem; the certified plan of the last good point
@@ -152,6 +159,15 @@ struct SolveResult {
   // max-throughput: the served count required, and the max-served start it began from.
   int min_served = 0;
   double start_total_throughput_mbit = 0;
+  // The upper bound (Settings::compute_bound; -1 when not computed): no plan serves more
+  // than upper_bound devices; gap = upper_bound - served. max-throughput: no plan delivers
+  // more than throughput_upper_bound_mbit; throughput_gap_mbit = that - total throughput.
+  int upper_bound = -1;
+  int gap = -1;
+  double throughput_upper_bound_mbit = -1;
+  double throughput_gap_mbit = -1;
+  std::string bound_method;   // BoundResult::method ("milp", "milp-time-limit", "knapsack")
+  double bound_s = 0;
 };
 
 using ProgressCallback = std::function<void(const IterationRecord&)>;

@@ -59,6 +59,12 @@ std::string run_provenance(const Experiment& e, const RunSpec& run, const Settin
   p["sca_iterations"] = r.sca_iterations;
   p["ipopt_iterations"] = r.ipopt_iterations;
   p["min_served"] = r.min_served;
+  if (r.upper_bound >= 0) {
+    p["upper_bound"] = r.upper_bound;
+    p["gap"] = r.gap;
+    p["bound_method"] = r.bound_method;
+  }
+  if (r.throughput_upper_bound_mbit >= 0) p["throughput_upper_bound_mbit"] = r.throughput_upper_bound_mbit;
   Json settings;
   settings["duplex"] = to_string(s.duplex);
   settings["objective"] = to_string(s.objective);
@@ -153,6 +159,7 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
     row.sca_iterations = result.sca_iterations;
     row.ipopt_iterations = result.ipopt_iterations;
     row.solve_s = result.solve_s;
+    if (result.upper_bound >= 0) row.upper_bound = result.upper_bound;
     if (has_certified_plan(result.status)) {
       // The evaluator decides, again, from the plan alone.
       result.plan.scenario = scenario.name;

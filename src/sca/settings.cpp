@@ -30,6 +30,7 @@ Method method_from_string(const std::string& text) {
 const char* to_string(SolveStatus status) {
   switch (status) {
     case SolveStatus::Converged: return "converged";
+    case SolveStatus::Optimal: return "optimal";
     case SolveStatus::IterationLimit: return "iteration-limit";
     case SolveStatus::TimeLimit: return "time-limit";
     case SolveStatus::SubproblemFailed: return "subproblem-failed";
@@ -42,7 +43,7 @@ const char* to_string(SolveStatus status) {
 }
 
 bool has_certified_plan(SolveStatus status) {
-  return status == SolveStatus::Converged || status == SolveStatus::IterationLimit ||
+  return status == SolveStatus::Converged || status == SolveStatus::Optimal || status == SolveStatus::IterationLimit ||
          status == SolveStatus::TimeLimit || status == SolveStatus::SubproblemFailed;
 }
 
@@ -125,6 +126,7 @@ const std::map<std::string, Setter>& setters() {
       {"convexified_hessian", [](Settings& s, const std::string& v) { s.convexified_hessian = parse_bool("convexified_hessian", v); }},
       {"implied_bounds", [](Settings& s, const std::string& v) { s.implied_bounds = parse_bool("implied_bounds", v); }},
       {"warm_start", [](Settings& s, const std::string& v) { s.warm_start = parse_bool("warm_start", v); }},
+      {"compute_bound", [](Settings& s, const std::string& v) { s.compute_bound = parse_bool("compute_bound", v); }},
       {"ipopt_tolerance", [](Settings& s, const std::string& v) { s.ipopt_tolerance = parse_double("ipopt_tolerance", v); }},
       {"ipopt_max_iterations", [](Settings& s, const std::string& v) { s.ipopt_max_iterations = parse_int("ipopt_max_iterations", v); }},
       {"ipopt_mu_strategy", [](Settings& s, const std::string& v) {

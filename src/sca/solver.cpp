@@ -10,6 +10,7 @@
 
 #include "sca/formulation.hpp"
 #include "sca/ipopt_adapter.hpp"
+#include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/solve.hpp"
 
@@ -53,6 +54,10 @@ class Engine {
   void set_deadline_fraction(double fraction) { deadline_fraction_ = fraction; }
   double deadline() const { return settings_.time_limit_s * deadline_fraction_; }
   bool out_of_time() const { return settings_.time_limit_s > 0 && elapsed() >= deadline(); }
+  // The upper bound on the served count (-1 = none): max-served stops once a binary point
+  // reaches it, since no plan serves more.
+  void set_served_target(int target) { served_target_ = target; }
+  int served_target() const { return served_target_; }
 
   // What every subproblem of this solve shares: the method's fixed variables, the variants.
   SubproblemSpec base_spec(const std::vector<bool>& active) const {
@@ -363,6 +368,7 @@ class Engine {
  private:
   const Scenario& scenario_;
   const Settings& settings_;
+  int served_target_ = -1;
   const ProgressCallback& progress_;
   ScaledProblem problem_;
   std::vector<bool> servable_;
@@ -567,6 +573,17 @@ PhaseResult max_served_loop(Engine& engine) {
     bool binary = true;
     for (std::size_t k = 0; k < point.lambda.size(); ++k)
       if (active[k]) binary = binary && std::min(point.lambda[k], 1.0 - point.lambda[k]) < settings.binary_tolerance;
+    // A binary point serving as many as the upper bound cannot be improved on (docs/BOUND.md).
+    if (binary && engine.served_target() >= 0) {
+      int rounded = 0;
+      for (std::size_t k = 0; k < point.lambda.size(); ++k) rounded += active[k] && point.lambda[k] >= 0.5;
+      if (rounded >= engine.served_target()) {
+        result.status = SolveStatus::Converged;
+        result.message = "reached the upper bound (" + std::to_string(rounded) + " served) after " +
+                         std::to_string(it) + " SCA iterations";
+        break;
+      }
+    }
     // A binary, stationary point needs no more penalty: the relaxation is tight there (Remark 1).
     if (binary && change < settings.objective_tolerance) {
       result.status = SolveStatus::Converged;
@@ -665,8 +682,12 @@ void finish(SolveResult& result, Engine& engine, double seconds) {
 
 }  // namespace
 
-SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
-                  const Plan* start) {
+namespace {
+
+// solve() without the bound: the outer loops and certification, stopping max-served early at
+// `served_target` (-1 = none).
+SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
+                            const Plan* start, int served_target) {
   SolveResult result;
   const std::vector<std::string> bad = settings.validate();
   if (!bad.empty()) {
@@ -676,6 +697,7 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
   }
   require_valid(scenario);
   Engine engine(scenario, settings, progress);
+  engine.set_served_target(settings.objective == Objective::MaxServed ? served_target : -1);
   std::ostringstream notes;
 
   // ---- max-served (Algorithm 1 / 2), or the start of max-throughput ----
@@ -779,6 +801,40 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
   result.plan = std::move(best.plan);
   result.evaluation = std::move(best.evaluation);
   finish(result, engine, engine.elapsed());
+  return result;
+}
+
+}  // namespace
+
+SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
+                  const Plan* start) {
+  if (!settings.compute_bound || !settings.validate().empty()) return solve_to_target(scenario, settings, progress, start, -1);
+  require_valid(scenario);
+  // The bound first: at most a fifth of the time limit, and its time counts against it.
+  BoundSettings bound_settings;
+  if (settings.time_limit_s > 0) bound_settings.time_limit_s = std::min(bound_settings.time_limit_s, 0.2 * settings.time_limit_s);
+  bound_settings.throughput = settings.objective == Objective::MaxThroughput;
+  const BoundResult upper = bound(scenario, settings.duplex, bound_settings);
+  Settings rest = settings;
+  if (settings.time_limit_s > 0) rest.time_limit_s = std::max(1e-3, settings.time_limit_s - upper.seconds);
+  SolveResult result = solve_to_target(scenario, rest, progress, start, upper.upper_bound);
+  result.upper_bound = upper.upper_bound;
+  result.bound_method = upper.method;
+  result.bound_s = upper.seconds;
+  result.solve_s += upper.seconds;
+  result.plan.summary.solve_s = result.solve_s;
+  if (has_certified_plan(result.status)) {
+    result.gap = upper.upper_bound - result.evaluation.served;
+    if (settings.objective == Objective::MaxServed && result.gap <= 0) {
+      result.status = SolveStatus::Optimal;
+      result.message += "; optimal: the certified plan serves the upper bound (" + upper.method + ")";
+    }
+  }
+  if (settings.objective == Objective::MaxThroughput) {
+    result.throughput_upper_bound_mbit = upper.throughput_upper_bound_mbit;
+    if (has_certified_plan(result.status))
+      result.throughput_gap_mbit = upper.throughput_upper_bound_mbit - result.evaluation.total_throughput_bits / 1e6;
+  }
   return result;
 }
 

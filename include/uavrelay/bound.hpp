@@ -1,0 +1,45 @@
+// An upper bound on what any plan can achieve (docs/BOUND.md): the most devices any plan that
+// passes the evaluator can serve, and the most data it can deliver. Every plan's served count
+// is at most `upper_bound`, so served / upper_bound is a certificate of how good a plan is.
+#pragma once
+
+#include <string>
+
+#include "uavrelay/plan.hpp"
+#include "uavrelay/scenario.hpp"
+
+namespace uavrelay {
+
+struct BoundSettings {
+  // Wall-clock limit of the MILP (s). When it runs out, the best bound the branch and bound
+  // has proven so far is returned (never below the optimum), with milp_optimal = false.
+  double time_limit_s = 30;
+  // Also solve the throughput LP (throughput_upper_bound_mbit); false leaves it at the
+  // simple bound sum_k S_k capped by what each device's link could carry.
+  bool throughput = true;
+};
+
+struct BoundResult {
+  // No plan satisfying MODEL.md (as the evaluator checks it, tolerances included) serves
+  // more devices than this.
+  int upper_bound = 0;
+  // No plan delivers more total throughput (sum_k D_k[N]) than this (Mbit).
+  double throughput_upper_bound_mbit = 0;
+  // How upper_bound was obtained: "milp" (the relaxation solved to optimality),
+  // "milp-time-limit" (CBC stopped: its best proven bound), "knapsack" (CBC gave nothing
+  // usable: the cardinality knapsack of the per-slot capacities).
+  std::string method;
+  // True when the MILP relaxation was solved to optimality (method "milp").
+  bool milp_optimal = false;
+  // "lp" (the throughput LP solved to optimality) or "simple" (sum of capped S_k).
+  std::string throughput_method;
+  // Devices the bound's preprocessing excludes (no window, rate threshold out of reach,
+  // S_k more than the reachable links or the cache can carry).
+  int excluded_devices = 0;
+  double seconds = 0;  // wall clock of the whole bound
+};
+
+// The scenario must be valid (require_valid is called). Never throws for a valid scenario.
+BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& settings = {});
+
+}  // namespace uavrelay

@@ -1,0 +1,410 @@
+// The upper bound of docs/BOUND.md: a MILP relaxation of the max-served problem (served
+// indicators binary, every rate replaced by its best value over the region the UAV can reach
+// in that slot), solved by COIN-OR CBC, and the LP relaxation of the throughput problem.
+// Every ingredient only enlarges the set of feasible plans, so the optimum of the relaxation is
+// at least what any plan that passes the evaluator achieves. Units: Mbit and Mbit per slot.
+#include <Cbc_C_Interface.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <vector>
+
+#include "bound/reach.hpp"
+#include "uavrelay/bound.hpp"
+#include "uavrelay/channel.hpp"
+
+namespace uavrelay {
+
+namespace {
+
+using bound_detail::Disc;
+
+// Twice the evaluator's relative tolerance (MODEL.md: 1e-6): every budget, cap and target is
+// loosened by it, so that a plan the evaluator passes by its tolerance is still feasible here.
+constexpr double kTolerance = 2e-6;
+// The evaluator's end-point tolerance (m), and its smallest scales (1 m, 1 bit).
+constexpr double kEndpointToleranceM = 1e-3;
+constexpr double kMinBits = 1.0;
+constexpr double kBitsPerMbit = 1e6;
+
+// Everything the relaxation needs, computed once from the scenario.
+struct Capacities {
+  int num_devices = 0, num_slots = 0;
+  std::vector<Windows> windows;
+  // Mbit one slot can carry with the whole band (a = 1) at full power, no self-interference,
+  // from the closest reachable point: uplink [k][i] (0-based slot i), downlink [i].
+  std::vector<std::vector<double>> uplink_mbit;
+  std::vector<double> downlink_mbit;  // already times (1 + tol) for sum_k a2 <= 1 + tol
+  std::vector<double> data_mbit;      // S_k
+  std::vector<double> needed_mbit;    // S_k less the evaluator's tolerance: what "served" needs
+  // Figure 4's threshold as a minimum uplink share in each slot: a1[k][i] >= share. Empty
+  // without a threshold.
+  std::vector<std::vector<double>> threshold_share;
+  double cache_mbit = 0;              // C plus the evaluator's tolerance
+  std::vector<bool> servable;         // false: the preprocessing proves k is never served
+};
+
+// Ingredient 1: slot n lies within V delta (n - 1) of q_I and V delta (N - n) of q_F (each step
+// with the evaluator's tolerance, each end with its end-point tolerance).
+std::vector<std::pair<Disc, Disc>> reachable_regions(const Scenario& s) {
+  const double step = s.max_speed_mps * s.slot_s + kTolerance * std::max(s.max_speed_mps * s.slot_s, 1.0);
+  std::vector<std::pair<Disc, Disc>> regions;
+  for (int i = 0; i < s.slots; ++i)
+    regions.push_back({Disc{s.start_m, i * step + kEndpointToleranceM},
+                       Disc{s.end_m, (s.slots - 1 - i) * step + kEndpointToleranceM}});
+  return regions;
+}
+
+// Mbit per slot of a link with the whole band: delta B log2(1 + e^-gamma w0 P / (d^alpha sigma^2)),
+// Lemma 1 with a = 1 and nu = sigma^2 (no self-interference: it only lowers the FD rate).
+double full_band_mbit(const Scenario& s, double power_w, double ground_distance_m) {
+  const double d2 = s.altitude_m * s.altitude_m + ground_distance_m * ground_distance_m;
+  const double snr = link_snr(std::exp(-kEulerGamma), s.ref_gain, power_w, d2, s.pathloss_exponent, s.noise_w);
+  return link_rate_bps(1.0, s.bandwidth_hz, snr) * s.slot_s / kBitsPerMbit;
+}
+
+Capacities capacities(const Scenario& s, Duplex duplex) {
+  Capacities c;
+  c.num_devices = s.num_devices();
+  c.num_slots = s.slots;
+  const auto regions = reachable_regions(s);
+  c.downlink_mbit.resize(s.slots);
+  for (int i = 0; i < s.slots; ++i) {
+    const double d = bound_detail::distance_to_intersection(regions[i].first, regions[i].second, s.gateway_m);
+    c.downlink_mbit[i] = full_band_mbit(s, s.uav_power_w * (1 + kTolerance), d) * (1 + kTolerance);
+  }
+  c.cache_mbit = (s.cache_bits + kTolerance * std::max(s.cache_bits, kMinBits)) / kBitsPerMbit;
+  if (s.rate_threshold_bps > 0) c.threshold_share.assign(c.num_devices, std::vector<double>(s.slots, 0.0));
+  for (int k = 0; k < c.num_devices; ++k) {
+    const Device& dev = s.devices[k];
+    const Windows w = device_windows(s, k, duplex);
+    c.windows.push_back(w);
+    c.data_mbit.push_back(dev.data_bits / kBitsPerMbit);
+    c.needed_mbit.push_back((dev.data_bits - kTolerance * std::max(dev.data_bits, kMinBits)) / kBitsPerMbit);
+    std::vector<double> up(s.slots, 0.0);
+    double up_total = 0, down_total = 0;
+    bool threshold_reachable = true;
+    for (int n = w.uplink_first; n <= w.uplink_last; ++n) {
+      const int i = n - 1;
+      const double d = bound_detail::distance_to_intersection(regions[i].first, regions[i].second, dev.position_m);
+      up[i] = full_band_mbit(s, dev.power_w * (1 + kTolerance), d);
+      up_total += up[i] * (1 + kTolerance);
+      if (s.rate_threshold_bps > 0) {
+        // r1 >= r_thresh (1 - tol) needs a1 >= that over the full-band rate (Figure 4).
+        const double share = s.rate_threshold_bps * (1 - kTolerance) * s.slot_s / kBitsPerMbit / up[i];
+        c.threshold_share[k][i] = share;
+        if (share > 1 + kTolerance) threshold_reachable = false;
+      }
+    }
+    for (int n = w.downlink_first; n <= w.downlink_last; ++n) down_total += c.downlink_mbit[n - 1];
+    c.uplink_mbit.push_back(std::move(up));
+    // A served device holds all its bits at the end of its uplink window, before any can
+    // leave (the downlink window starts after it): S_k <= C.
+    c.servable.push_back(w.uplink_length() > 0 && w.downlink_length() > 0 && threshold_reachable &&
+                         up_total >= c.needed_mbit[k] && down_total >= c.needed_mbit[k] &&
+                         c.needed_mbit[k] <= c.cache_mbit);
+  }
+  return c;
+}
+
+// A linear program in the "columns with bounds, rows with sides" form CBC loads.
+class LinearProgram {
+ public:
+  int add_column(double lower, double upper, double objective, bool integer = false) {
+    lower_.push_back(lower);
+    upper_.push_back(upper);
+    objective_.push_back(objective);
+    integer_.push_back(integer);
+    return static_cast<int>(lower_.size()) - 1;
+  }
+  void set_objective(int column, double coefficient) { objective_[column] = coefficient; }
+  // lower <= sum coefficient * column <= upper.
+  void add_row(const std::vector<std::pair<int, double>>& terms, double lower, double upper) {
+    if (terms.empty()) return;
+    const int row = static_cast<int>(row_lower_.size());
+    for (const auto& [column, coefficient] : terms) entries_.push_back({column, row, coefficient});
+    row_lower_.push_back(lower);
+    row_upper_.push_back(upper);
+  }
+
+  struct Outcome {
+    bool proven_optimal = false;
+    bool usable_bound = false;
+    double best_bound = 0;  // a lower bound on the minimum (valid even when not optimal)
+    bool has_incumbent = false;
+    double incumbent = 0;   // the best feasible objective found (MILP)
+  };
+
+  // Minimizes; CBC's calls are serialised (its solver driver keeps static state).
+  // `integer_objective`: every feasible objective value is a whole number, so the search may
+  // stop once the best bound is within 0.99 of the incumbent (their floors then agree).
+  Outcome minimize(double time_limit_s, bool integer_objective = false) const {
+    static std::mutex cbc_mutex;
+    std::lock_guard<std::mutex> lock(cbc_mutex);
+    const int num_columns = static_cast<int>(lower_.size());
+    std::vector<Entry> sorted = entries_;
+    std::sort(sorted.begin(), sorted.end(), [](const Entry& a, const Entry& b) {
+      return a.column != b.column ? a.column < b.column : a.row < b.row;
+    });
+    std::vector<CoinBigIndex> start(num_columns + 1, 0);
+    std::vector<int> index;
+    std::vector<double> value;
+    for (const Entry& e : sorted) {
+      ++start[e.column + 1];
+      index.push_back(e.row);
+      value.push_back(e.coefficient);
+    }
+    for (int j = 0; j < num_columns; ++j) start[j + 1] += start[j];
+    std::unique_ptr<Cbc_Model, void (*)(Cbc_Model*)> model(Cbc_newModel(), Cbc_deleteModel);
+    Cbc_loadProblem(model.get(), num_columns, static_cast<int>(row_lower_.size()), start.data(), index.data(),
+                    value.data(), lower_.data(), upper_.data(), objective_.data(), row_lower_.data(),
+                    row_upper_.data());
+    bool any_integer = false;
+    for (int j = 0; j < num_columns; ++j)
+      if (integer_[j]) { Cbc_setInteger(model.get(), j); any_integer = true; }
+    Cbc_setLogLevel(model.get(), std::getenv("UAVRELAY_CBC_LOG") ? std::atoi(std::getenv("UAVRELAY_CBC_LOG")) : 0);
+    Cbc_setMaximumSeconds(model.get(), std::max(0.01, time_limit_s));
+    if (any_integer && integer_objective) Cbc_setAllowableGap(model.get(), 0.99);
+    Cbc_solve(model.get());
+    Outcome outcome;
+    if (any_integer && Cbc_bestSolution(model.get()) != nullptr) {
+      outcome.has_incumbent = true;
+      outcome.incumbent = Cbc_getObjValue(model.get());
+    }
+    outcome.proven_optimal = Cbc_isProvenOptimal(model.get()) != 0;
+    if (Cbc_isProvenInfeasible(model.get())) {
+      // Infeasible cannot happen (all zero is feasible); treat it as no information.
+      return outcome;
+    }
+    if (outcome.proven_optimal) {
+      outcome.best_bound = any_integer ? std::min(Cbc_getObjValue(model.get()), Cbc_getBestPossibleObjValue(model.get()))
+                                       : Cbc_getObjValue(model.get());
+      outcome.usable_bound = std::isfinite(outcome.best_bound);
+    } else if (any_integer && !Cbc_isInitialSolveAbandoned(model.get())) {
+      outcome.best_bound = Cbc_getBestPossibleObjValue(model.get());
+      outcome.usable_bound = std::isfinite(outcome.best_bound) && std::abs(outcome.best_bound) < 1e29;
+    }
+    return outcome;
+  }
+
+ private:
+  struct Entry {
+    int column, row;
+    double coefficient;
+  };
+  std::vector<double> lower_, upper_, objective_;
+  std::vector<bool> integer_;
+  std::vector<Entry> entries_;
+  std::vector<double> row_lower_, row_upper_;
+};
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The bits of the relaxation: u[k][i] Mbit up and v[k][i] Mbit down per slot (increments of
+// the capped sums U_k and D_k of MODEL.md), the cache running sum h[i], and optionally the
+// uplink shares a1 (needed only for the rate threshold) and the served indicators z_k.
+struct BitsModel {
+  LinearProgram lp;
+  std::vector<std::vector<int>> up, down;  // column of u[k][i], v[k][i], -1 outside the window
+  std::vector<int> served;                 // column of z_k, -1 when not modelled
+};
+
+// Ingredients 1-4 (reach, shares, windows, cache) for the devices in `included`.
+BitsModel bits_model(const Capacities& c, const std::vector<bool>& included) {
+  BitsModel m;
+  const int K = c.num_devices, N = c.num_slots;
+  m.up.assign(K, std::vector<int>(N, -1));
+  m.down.assign(K, std::vector<int>(N, -1));
+  for (int k = 0; k < K; ++k) {
+    if (!included[k]) continue;
+    for (int n = c.windows[k].uplink_first; n <= c.windows[k].uplink_last; ++n)
+      m.up[k][n - 1] = m.lp.add_column(0, std::min(c.data_mbit[k], c.uplink_mbit[k][n - 1] * (1 + kTolerance)), 0);
+    for (int n = c.windows[k].downlink_first; n <= c.windows[k].downlink_last; ++n)
+      m.down[k][n - 1] = m.lp.add_column(0, std::min(c.data_mbit[k], c.downlink_mbit[n - 1]), 0);
+  }
+  // Downlink: sum_k r2[k][n] <= B log2(1 + e^-gamma w0 P_U / (d0^alpha sigma^2)) per slot.
+  for (int i = 0; i < N; ++i) {
+    std::vector<std::pair<int, double>> row;
+    for (int k = 0; k < K; ++k)
+      if (m.down[k][i] >= 0) row.push_back({m.down[k][i], 1.0});
+    m.lp.add_row(row, -kInf, c.downlink_mbit[i]);
+  }
+  // Cache, running sum: h[i] = h[i-1] + sum_k u[k][i] - sum_k v[k][i-1], 0 <= h[i] <= C
+  // (MODEL.md: bits held in slot n, sum_k U_k[n] - D_k[n-1]).
+  int previous = -1;
+  for (int i = 0; i < N; ++i) {
+    const int h = m.lp.add_column(0, c.cache_mbit, 0);
+    std::vector<std::pair<int, double>> row{{h, 1.0}};
+    if (previous >= 0) row.push_back({previous, -1.0});
+    for (int k = 0; k < K; ++k) {
+      if (m.up[k][i] >= 0) row.push_back({m.up[k][i], -1.0});
+      if (i > 0 && m.down[k][i - 1] >= 0) row.push_back({m.down[k][i - 1], 1.0});
+    }
+    m.lp.add_row(row, 0, 0);
+    previous = h;
+  }
+  // Causality: a device delivers no more than it collected, and collects at most S_k.
+  for (int k = 0; k < K; ++k) {
+    if (!included[k]) continue;
+    std::vector<std::pair<int, double>> row, collected;
+    for (int i = 0; i < N; ++i) {
+      if (m.down[k][i] >= 0) row.push_back({m.down[k][i], 1.0});
+      if (m.up[k][i] >= 0) { row.push_back({m.up[k][i], -1.0}); collected.push_back({m.up[k][i], 1.0}); }
+    }
+    m.lp.add_row(row, -kInf, 0);
+    m.lp.add_row(collected, -kInf, c.data_mbit[k]);
+  }
+  return m;
+}
+
+// Uplink shares: sum_k a1[k][n] <= 1 (+ tol) with u <= a1 * full-band Mbit. Without a
+// threshold a1 is projected out (a1 = u / cap); with one, a1 is a column bounded below by
+// threshold_share * z_k.
+void add_uplink_shares(BitsModel& m, const Capacities& c, const std::vector<bool>& included, bool threshold) {
+  const int K = c.num_devices, N = c.num_slots;
+  for (int i = 0; i < N; ++i) {
+    std::vector<std::pair<int, double>> row;
+    for (int k = 0; k < K; ++k) {
+      if (m.up[k][i] < 0 || !included[k]) continue;
+      if (!threshold) {
+        row.push_back({m.up[k][i], 1.0 / c.uplink_mbit[k][i]});
+        continue;
+      }
+      const int a1 = m.lp.add_column(0, 1 + kTolerance, 0);
+      m.lp.add_row({{m.up[k][i], 1.0}, {a1, -c.uplink_mbit[k][i]}}, -kInf, 0);
+      m.lp.add_row({{a1, 1.0}, {m.served[k], -c.threshold_share[k][i]}}, 0, kInf);
+      row.push_back({a1, 1.0});
+    }
+    m.lp.add_row(row, -kInf, 1 + kTolerance);
+  }
+}
+
+// The cardinality knapsack of the simple bound: the smallest S_k first, while they fit in the
+// total downlink and uplink capacity (and, in HD, the cache: all is held at e_max).
+int knapsack_bound(const Capacities& c, Duplex duplex) {
+  std::vector<double> sizes;
+  int first_downlink = c.num_slots + 1;
+  for (int k = 0; k < c.num_devices; ++k) {
+    if (!c.servable[k]) continue;
+    sizes.push_back(std::max(0.0, c.needed_mbit[k]));
+    first_downlink = std::min(first_downlink, c.windows[k].downlink_first);
+  }
+  double down = 0, up = 0;
+  for (int n = first_downlink; n <= c.num_slots; ++n) down += c.downlink_mbit[n - 1];
+  for (int i = 0; i < c.num_slots; ++i) {
+    double best = 0;
+    for (int k = 0; k < c.num_devices; ++k)
+      if (c.servable[k] && c.windows[k].in_uplink(i + 1)) best = std::max(best, c.uplink_mbit[k][i]);
+    up += best * (1 + kTolerance) * (1 + kTolerance);
+  }
+  double capacity = std::min(down, up);
+  if (duplex == Duplex::HD) capacity = std::min(capacity, c.cache_mbit);
+  std::sort(sizes.begin(), sizes.end());
+  int count = 0;
+  double used = 0;
+  for (double size : sizes) {
+    used += size;
+    if (used > capacity * (1 + 1e-9)) break;
+    ++count;
+  }
+  return count;
+}
+
+// sum_k min(S_k, what its windows could carry at best): the throughput bound without the LP.
+double simple_throughput_bound(const Capacities& c) {
+  double total = 0, all_downlink = 0;
+  for (double d : c.downlink_mbit) all_downlink += d;
+  for (int k = 0; k < c.num_devices; ++k) {
+    double up = 0, down = 0;
+    for (int n = c.windows[k].uplink_first; n <= c.windows[k].uplink_last; ++n)
+      up += c.uplink_mbit[k][n - 1] * (1 + kTolerance);
+    for (int n = c.windows[k].downlink_first; n <= c.windows[k].downlink_last; ++n) down += c.downlink_mbit[n - 1];
+    total += std::min({c.data_mbit[k], up, down});
+  }
+  return std::min(total, all_downlink);
+}
+
+}  // namespace
+
+BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& settings) {
+  const auto started = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  require_valid(scenario);
+  const Capacities c = capacities(scenario, duplex);
+  const int K = c.num_devices;
+  BoundResult result;
+  result.excluded_devices = static_cast<int>(std::count(c.servable.begin(), c.servable.end(), false));
+  const int knapsack = knapsack_bound(c, duplex);
+
+  // ---- max-served: the MILP (ingredients 1-6) ----
+  if (knapsack == 0) {
+    // Nothing fits even the knapsack: the MILP's optimum is 0 as well.
+    result.upper_bound = 0;
+    result.method = "milp";
+    result.milp_optimal = true;
+  } else {
+    BitsModel m = bits_model(c, c.servable);
+    m.served.assign(K, -1);
+    for (int k = 0; k < K; ++k) {
+      if (!c.servable[k]) continue;
+      m.served[k] = m.lp.add_column(0, 1, -1.0, true);  // minimize -sum z_k
+      // A served device gets its whole S_k up and down (MODEL.md "served").
+      std::vector<std::pair<int, double>> up_row{{m.served[k], -c.needed_mbit[k]}};
+      std::vector<std::pair<int, double>> down_row{{m.served[k], -c.needed_mbit[k]}};
+      std::vector<std::pair<int, double>> cap_row{{m.served[k], -c.data_mbit[k]}};
+      for (int i = 0; i < c.num_slots; ++i) {
+        if (m.up[k][i] >= 0) { up_row.push_back({m.up[k][i], 1.0}); cap_row.push_back({m.up[k][i], 1.0}); }
+        if (m.down[k][i] >= 0) down_row.push_back({m.down[k][i], 1.0});
+      }
+      m.lp.add_row(up_row, 0, kInf);
+      m.lp.add_row(down_row, 0, kInf);
+      // Only a served device's bits are modelled: the others' only fill the cache and bands.
+      m.lp.add_row(cap_row, -kInf, 0);
+    }
+    add_uplink_shares(m, c, c.servable, scenario.rate_threshold_bps > 0);
+    const auto outcome = m.lp.minimize(settings.time_limit_s, /*integer_objective=*/true);
+    if (outcome.usable_bound) {
+      // The served count is a whole number: the floor of CBC's best bound (a little loosened
+      // for its tolerances) is a bound; it is the MILP's optimum when a solution reaches it.
+      const double milp = std::floor(-outcome.best_bound + 1e-6);
+      result.upper_bound = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, knapsack);
+      result.milp_optimal =
+          outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(result.upper_bound);
+      result.method = result.milp_optimal ? "milp" : "milp-time-limit";
+    } else {
+      result.upper_bound = knapsack;
+      result.method = "knapsack";
+    }
+  }
+
+  // ---- throughput: the LP of the same ingredients, every device counting at most S_k ----
+  result.throughput_upper_bound_mbit = simple_throughput_bound(c);
+  result.throughput_method = "simple";
+  if (settings.throughput) {
+    std::vector<bool> included(K);
+    for (int k = 0; k < K; ++k) included[k] = c.windows[k].uplink_length() > 0 && c.windows[k].downlink_length() > 0;
+    BitsModel m = bits_model(c, included);
+    for (int k = 0; k < K; ++k)
+      for (int i = 0; i < c.num_slots; ++i)
+        if (m.down[k][i] >= 0) m.lp.set_objective(m.down[k][i], -1.0);
+    add_uplink_shares(m, c, included, false);
+    const double left = std::max(0.01, settings.time_limit_s - elapsed());
+    const auto outcome = m.lp.minimize(left);
+    if (outcome.proven_optimal && outcome.usable_bound) {
+      // Clp's optimum is exact up to its feasibility tolerance (1e-7 relative): loosened by 1e-6.
+      const double lp = -outcome.best_bound * (1 + 1e-6) + 1e-6;
+      result.throughput_upper_bound_mbit = std::max(0.0, std::min(result.throughput_upper_bound_mbit, lp));
+      result.throughput_method = "lp";
+    }
+  }
+  result.seconds = elapsed();
+  return result;
+}
+
+}  // namespace uavrelay

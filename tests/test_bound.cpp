@@ -1,0 +1,351 @@
+// The upper bound of docs/BOUND.md: never below what a plan that passes the evaluator serves
+// (random scenarios, several plans each), exact on hand-worked cases, monotone in the
+// resources, and wired into solve (gap, status optimal).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "bound/reach.hpp"
+#include "test_support.hpp"
+#include "uavrelay/bound.hpp"
+#include "uavrelay/channel.hpp"
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/solve.hpp"
+
+namespace {
+
+using namespace uavrelay;
+using uavrelay::testing::default_scenario;
+using uavrelay::testing::make_device;
+
+// ---- The reachable region ----
+
+TEST(Reach, DistanceToTwoDiscsIsNeverAboveAnySampledPointOfTheIntersection) {
+  // The bound needs the distance never overestimated (a closer point gives a larger rate);
+  // the grid's spacing says how close to the true distance it must be.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-300, 300), radius(0, 400);
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const bound_detail::Disc a{{coord(rng), coord(rng)}, radius(rng)};
+    const bound_detail::Disc b{{coord(rng), coord(rng)}, radius(rng)};
+    if (bound_detail::distance(a.center, b.center) > a.radius + b.radius) continue;  // empty
+    const Vec2 p{coord(rng) * 2, coord(rng) * 2};
+    const double computed = bound_detail::distance_to_intersection(a, b, p);
+    double sampled = INFINITY;
+    const double step = 2.0;
+    for (double x = a.center.x - a.radius; x <= a.center.x + a.radius; x += step)
+      for (double y = a.center.y - a.radius; y <= a.center.y + a.radius; y += step) {
+        const Vec2 q{x, y};
+        if (bound_detail::contains(a, q, 0) && bound_detail::contains(b, q, 0))
+          sampled = std::min(sampled, bound_detail::distance(p, q));
+      }
+    if (!std::isfinite(sampled)) continue;  // a sliver thinner than the grid
+    ++checked;
+    EXPECT_LE(computed, sampled + 1e-9) << "trial " << trial;
+    EXPECT_GE(computed, sampled - 2 * step) << "trial " << trial;  // within two grid steps
+  }
+  EXPECT_GE(checked, 100);
+}
+
+TEST(Reach, PointDiscAndInsidePoints) {
+  const bound_detail::Disc start{{0, 0}, 0}, end{{100, 0}, 150};
+  EXPECT_NEAR(bound_detail::distance_to_intersection(start, end, {30, 40}), 50, 1e-6);
+  const bound_detail::Disc a{{0, 0}, 100}, b{{50, 0}, 100};
+  EXPECT_EQ(bound_detail::distance_to_intersection(a, b, {25, 10}), 0.0);
+  // Beyond both along the axis: the lens spans x in [-50, 100]; its nearest point is (100, 0).
+  EXPECT_NEAR(bound_detail::distance_to_intersection(a, b, {200, 0}), 100, 1e-6);
+}
+
+// ---- Plans to compare with ----
+
+// The straight-line equal-share plan of MODEL.md, made valid: its served devices claimed, and
+// when the cache is exceeded, the unserved devices' bits removed. nullopt if still invalid.
+std::optional<Evaluation> equal_share_evaluation(const Scenario& s, Duplex duplex) {
+  Plan plan = equal_share_plan(s, duplex);
+  Evaluation ev = evaluate(s, plan);
+  for (int k = 0; k < s.num_devices(); ++k) plan.devices[k].served = ev.devices[k].served;
+  for (int k = 0; k < s.num_devices(); ++k) {
+    if (ev.devices[k].served) continue;
+    DevicePlan& d = plan.devices[k];
+    std::fill(d.uplink_bandwidth.begin(), d.uplink_bandwidth.end(), 0.0);
+    std::fill(d.uplink_power_w.begin(), d.uplink_power_w.end(), 0.0);
+    std::fill(d.downlink_bandwidth.begin(), d.downlink_bandwidth.end(), 0.0);
+    std::fill(d.downlink_power_w.begin(), d.downlink_power_w.end(), 0.0);
+  }
+  ev = evaluate(s, plan);
+  if (!ev.valid) return std::nullopt;
+  return ev;
+}
+
+struct RandomCase {
+  std::string preset;
+  std::uint64_t seed;
+  int devices, slots;
+  double cache_mbit;
+  bool tight_deadlines;
+  Duplex duplex;
+};
+
+Scenario make_case(const RandomCase& c) {
+  GeneratorRequest req;
+  req.preset = c.preset;
+  req.seed = c.seed;
+  const int N = c.slots;
+  req.overrides = {{"K", std::to_string(c.devices)},
+                   {"N", std::to_string(N)},
+                   {"cache_mbit", std::to_string(c.cache_mbit)},
+                   {"start_min", "2"},
+                   {"start_max", "5"},
+                   {"end_min", std::to_string(c.tight_deadlines ? 7 : N / 2)},
+                   {"end_max", std::to_string(c.tight_deadlines ? 10 : N - 5)}};
+  return generate_scenario(req);
+}
+
+std::vector<RandomCase> random_cases() {
+  std::vector<RandomCase> cases;
+  const std::vector<std::string> presets = {"paper-default", "fig3", "fig7", "fig10", "fig8"};
+  std::uint64_t seed = 1;
+  for (int round = 0; round < 2; ++round) {
+    for (const std::string& preset : presets)
+      for (double cache : {60.0, 1000.0})
+        for (bool tight : {true, false})
+          for (Duplex d : {Duplex::FD, Duplex::HD}) {
+            const int K = 4 + static_cast<int>(seed % 5);  // 4..8
+            const int N = 24 + static_cast<int>((seed * 3) % 7);  // 24..30 (fig10 needs N >= 24 to reach q_F)
+            cases.push_back({preset, seed, K, N, cache, tight, d});
+            ++seed;
+          }
+  }
+  return cases;  // 2 rounds x 5 presets x 2 caches x 2 deadlines x 2 modes = 80
+}
+
+void expect_below_bound(const Scenario& s, Duplex duplex, const Plan& plan, const BoundResult& b,
+                        const std::string& what) {
+  const Evaluation ev = evaluate(s, plan);
+  ASSERT_TRUE(ev.valid) << what;
+  EXPECT_LE(ev.served, b.upper_bound) << what;
+  // The LP throughput bound holds for any plan, partial deliveries included.
+  EXPECT_LE(ev.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9) + 1e-9) << what;
+  (void)duplex;
+}
+
+TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenarios) {
+  int compared_equal_share = 0, compared_solved = 0, compared_sca = 0, index = 0;
+  for (const RandomCase& c : random_cases()) {
+    const Scenario s = make_case(c);
+    const std::string what = c.preset + " seed " + std::to_string(c.seed) + " " + to_string(c.duplex) +
+                             " C " + std::to_string(c.cache_mbit) + (c.tight_deadlines ? " tight" : " loose");
+    const BoundResult b = bound(s, c.duplex);
+    EXPECT_TRUE(b.milp_optimal) << what;
+    EXPECT_EQ(b.method, "milp") << what;
+    EXPECT_GE(b.upper_bound, 0);
+    EXPECT_LE(b.upper_bound, s.num_devices());
+    if (const auto ev = equal_share_evaluation(s, c.duplex)) {
+      EXPECT_LE(ev->served, b.upper_bound) << what;
+      EXPECT_LE(ev->total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9)) << what;
+      ++compared_equal_share;
+    }
+    // A solve on two cases of three: fixed-trajectory and fixed-resources alternately (fast),
+    // SCA on every fourth solve; small iteration caps keep the test short (any certified plan
+    // must be below the bound, however good).
+    if (index++ % 3 == 2) continue;
+    Settings settings;
+    settings.duplex = c.duplex;
+    settings.compute_bound = false;  // independent of the bound it is compared with
+    settings.max_iterations = 6;
+    settings.certify_iterations = 6;
+    settings.certify_add_attempts = 1;
+    settings.method = compared_solved % 2 == 0 ? Method::FixedTrajectory : Method::FixedResources;
+    if (compared_solved % 4 == 3) {
+      settings.method = Method::SCA;
+      ++compared_sca;
+    }
+    const SolveResult r = solve(s, settings);
+    if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "%s %s %.2f s bound %.3f s\n", what.c_str(), to_string(settings.method), r.solve_s, b.seconds);
+    ASSERT_TRUE(has_certified_plan(r.status)) << what << ": " << r.message;
+    expect_below_bound(s, c.duplex, r.plan, b, what + " " + to_string(settings.method));
+    ++compared_solved;
+  }
+  EXPECT_GE(compared_equal_share, 50);
+  EXPECT_GE(compared_solved, 50);
+  EXPECT_GE(compared_sca, 12);
+}
+
+// ---- Hand-worked cases ----
+
+// Five easy devices right under the straight line (y = x - 300 from (500, 200) to (300, 0)),
+// 20 Mbit each, uplink slots 2..12 of 30: alone, each one needs a small share of one slot.
+Scenario easy_five(double cache_mbit) {
+  Scenario s = default_scenario(30);
+  s.cache_bits = cache_mbit * 1e6;
+  for (int k = 0; k < 5; ++k) {
+    const double x = 480 - 40 * k;
+    s.devices.push_back(make_device("d" + std::to_string(k + 1), {x, x - 300}, 20, 2, 12));
+  }
+  return s;
+}
+
+TEST(Bound, DeviceThatCannotBeReachedInTimeIsExcluded) {
+  Scenario s = easy_five(1000);
+  // 100 km away, sending only in slots 2..4: the UAV is within 3 * 25 m of q_I, so the link
+  // carries a few kbit per slot, far from 20 Mbit.
+  s.devices.push_back(make_device("far", {100000, 100000}, 20, 2, 4));
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.excluded_devices, 1) << to_string(d);
+    EXPECT_EQ(b.upper_bound, 5) << to_string(d);  // the other five: the saturated case below
+  }
+}
+
+TEST(Bound, ZeroCacheBoundsNobody) {
+  Scenario s = easy_five(0);
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.upper_bound, 0) << to_string(d);
+    EXPECT_EQ(b.throughput_upper_bound_mbit, b.throughput_upper_bound_mbit);  // not NaN
+    EXPECT_LE(b.throughput_upper_bound_mbit, 1e-3) << to_string(d);  // nothing can be held, so nothing relayed
+  }
+}
+
+TEST(Bound, SaturatedCaseBoundEqualsKAndSolveIsOptimal) {
+  const Scenario s = easy_five(1000);
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.upper_bound, 5) << to_string(d);
+    Settings settings;
+    settings.duplex = d;
+    const SolveResult r = solve(s, settings);
+    ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+    EXPECT_EQ(r.evaluation.served, 5) << to_string(d);
+    EXPECT_EQ(r.status, SolveStatus::Optimal) << r.message;
+    EXPECT_EQ(r.upper_bound, 5);
+    EXPECT_EQ(r.gap, 0);
+    EXPECT_EQ(r.bound_method, "milp");
+  }
+}
+
+TEST(Bound, OnlyTheCacheBindsInHalfDuplex) {
+  // HD holds every served device's data at e_max (no downlink before), so sum S_k <= C:
+  // with C = 70 Mbit and S_k = 20 Mbit, 3 of the 5 easy devices; with C = 1000, all 5.
+  const BoundResult tight = bound(easy_five(70), Duplex::HD);
+  EXPECT_EQ(tight.upper_bound, 3);
+  EXPECT_EQ(bound(easy_five(1000), Duplex::HD).upper_bound, 5);
+  // The links carry more than the cache, so the throughput bound is the cache too: 70 Mbit
+  // (partial deliveries count, all held before the first downlink slot).
+  EXPECT_NEAR(tight.throughput_upper_bound_mbit, 70, 70 * 1e-5);
+  // And a solve reaches it: 3 served, status optimal.
+  Settings settings;
+  settings.duplex = Duplex::HD;
+  const SolveResult r = solve(easy_five(70), settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_EQ(r.evaluation.served, 3);
+  EXPECT_EQ(r.status, SolveStatus::Optimal) << r.message;
+}
+
+TEST(Bound, RateThresholdOutOfReachExcludesEveryDevice) {
+  Scenario s = easy_five(1000);
+  s.rate_threshold_bps = 5e9;  // 5 Gbit/s: above any planning rate of a 20 MHz link here
+  const BoundResult b = bound(s, Duplex::FD);
+  EXPECT_EQ(b.upper_bound, 0);
+  EXPECT_EQ(b.excluded_devices, 5);
+}
+
+TEST(Bound, RateThresholdSharesTheBand) {
+  // Five devices at the same spot, each needing at least r_thresh in each of its uplink slots:
+  // with r_thresh just above a third of the full-band rate there, at most two fit per slot.
+  Scenario s = default_scenario(30);
+  for (int k = 0; k < 5; ++k) s.devices.push_back(make_device("d" + std::to_string(k + 1), {500, 200}, 5, 1, 4));
+  // At slot 1 the UAV is at q_I, right above the devices (d = H).
+  const double full_band_bps = link_rate_bps(
+      1.0, s.bandwidth_hz,
+      link_snr(std::exp(-kEulerGamma), s.ref_gain, s.devices[0].power_w, s.altitude_m * s.altitude_m,
+               s.pathloss_exponent, s.noise_w));
+  s.rate_threshold_bps = full_band_bps * 0.34;
+  EXPECT_EQ(bound(s, Duplex::FD).upper_bound, 2);
+  s.rate_threshold_bps = full_band_bps * 0.24;
+  EXPECT_EQ(bound(s, Duplex::FD).upper_bound, 4);
+  s.rate_threshold_bps = 0;
+  EXPECT_EQ(bound(s, Duplex::FD).upper_bound, 5);
+}
+
+// ---- Monotonicity ----
+
+TEST(Bound, MoreCachePowerOrLongerWindowsNeverLowerTheBound) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    for (Duplex d : {Duplex::FD, Duplex::HD}) {
+      const Scenario base = make_case({"paper-default", seed, 8, 26, 90, seed % 2 == 0, d});
+      const BoundResult b0 = bound(base, d);
+      auto expect_not_lower = [&](const Scenario& more, const char* what) {
+        const BoundResult b1 = bound(more, d);
+        EXPECT_GE(b1.upper_bound, b0.upper_bound) << what << " seed " << seed << " " << to_string(d);
+        EXPECT_GE(b1.throughput_upper_bound_mbit, b0.throughput_upper_bound_mbit * (1 - 1e-6))
+            << what << " seed " << seed << " " << to_string(d);
+      };
+      Scenario more = base;
+      more.cache_bits *= 2;
+      expect_not_lower(more, "cache x2");
+      more = base;
+      more.uav_power_w *= 4;
+      expect_not_lower(more, "P_U x4");
+      more = base;
+      for (Device& dev : more.devices) dev.power_w *= 4;
+      expect_not_lower(more, "P_k x4");
+      more = base;
+      for (Device& dev : more.devices) dev.start_slot = 1;  // earlier start: a longer uplink window
+      expect_not_lower(more, "s_k = 1");
+      more = base;
+      more.max_speed_mps *= 1.5;
+      expect_not_lower(more, "V x1.5");
+    }
+  }
+}
+
+// ---- In solve ----
+
+TEST(Bound, SolveReportsTheBoundAndItsGap) {
+  const Scenario s = make_case({"paper-default", 3, 6, 24, 90, true, Duplex::FD});
+  const BoundResult b = bound(s, Duplex::FD);
+  Settings settings;
+  settings.method = Method::FixedTrajectory;
+  const SolveResult r = solve(s, settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_EQ(r.upper_bound, b.upper_bound);
+  EXPECT_EQ(r.gap, b.upper_bound - r.evaluation.served);
+  EXPECT_GE(r.gap, 0);
+  EXPECT_EQ(r.status == SolveStatus::Optimal, r.gap == 0) << to_string(r.status);
+  EXPECT_LT(r.throughput_upper_bound_mbit, 0);  // max-served: no throughput LP
+  settings.compute_bound = false;
+  const SolveResult off = solve(s, settings);
+  EXPECT_EQ(off.upper_bound, -1);
+  EXPECT_EQ(off.gap, -1);
+  EXPECT_NE(off.status, SolveStatus::Optimal);
+  EXPECT_EQ(off.evaluation.served, r.evaluation.served);  // fixed-trajectory: the bound only stops early
+}
+
+TEST(Bound, MaxThroughputReportsItsThroughputGap) {
+  const Scenario s = make_case({"paper-default", 4, 6, 24, 1000, false, Duplex::FD});
+  Settings settings;
+  settings.objective = Objective::MaxThroughput;
+  settings.method = Method::FixedTrajectory;
+  const SolveResult r = solve(s, settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_GT(r.throughput_upper_bound_mbit, 0);
+  EXPECT_NEAR(r.throughput_gap_mbit, r.throughput_upper_bound_mbit - r.evaluation.total_throughput_bits / 1e6, 1e-9);
+  EXPECT_GE(r.throughput_gap_mbit, -1e-6);
+}
+
+TEST(Bound, SettingsKeyAndInvalidScenario) {
+  Settings settings;
+  apply_setting(settings, "compute_bound", "false");
+  EXPECT_FALSE(settings.compute_bound);
+  EXPECT_THROW(apply_setting(settings, "compute_bound", "maybe"), InputError);
+  Scenario bad = easy_five(1000);
+  bad.devices[0].data_bits = -1;
+  EXPECT_THROW(bound(bad, Duplex::FD), InputError);
+}
+
+}  // namespace
