@@ -16,6 +16,12 @@ as 0 when its status is no-feasible-start (the method found no plan serving anyo
 run without a plan (crashed, killed-timeout, error, ...) is left out of the mean and counted
 in the summary's "excluded" column.
 
+Upper bound (docs/BOUND.md): when results.csv has an upper_bound column (the solver computes
+it unless compute_bound = false) and y is served_percent or served, the mean bound over seeds
+is drawn as a dashed curve beside the served curves: one per curve and duplex mode (the bound
+depends on the scenario and the mode, not on the method), in the colour of that mode's first
+served curve.
+
 Trajectory figures (Fig. 3): the FD and HD plans of the first seed over their scenario, drawn
 by scripts/plot_plan.py.
 """
@@ -81,6 +87,33 @@ def row_value(row, column):
     if row.get("status") in ZERO_STATUSES:
         return 0.0
     return None
+
+
+def bound_value(row, column):
+    """The row's upper bound in the units of a served column, None when absent."""
+    text = row.get("upper_bound", "")
+    if text in ("", None) or column not in ("served_percent", "served"):
+        return None
+    if column == "served":
+        return float(text)
+    k = row.get("K", "")
+    return 100.0 * float(text) / float(k) if k and float(k) > 0 else None
+
+
+def bound_series(rows, column, panels_by):
+    """{(panel, curve, duplex): {x: mean bound}} over the rows that carry one."""
+    series = {}
+    for row in rows:
+        value = bound_value(row, column)
+        if value is None:
+            continue
+        try:
+            x = float(row["x"]) if row["x"] != "" else 0.0
+        except ValueError:
+            continue
+        panel = {"duplex": row["duplex"].upper(), "method": row["label"], "curve": row["curve"]}.get(panels_by, "")
+        series.setdefault((panel, row["curve"], row["duplex"].upper()), {}).setdefault(x, []).append(value)
+    return {key: {x: sum(v) / len(v) for x, v in by_x.items()} for key, by_x in series.items()}
 
 
 def mean_ci(values):
@@ -150,11 +183,14 @@ def plot_lines(experiment, rows, out_png):
         panels = [""]
     fig, axes = plt.subplots(1, len(panels), figsize=(6.4 * len(panels), 4.8), squeeze=False)
     labels_all = sorted({k[2] for k in keys}, key=method_rank)
+    bounds = bound_series(rows, column, plot.get("panels", "none"))
+    duplex_of = {(r["curve"], r["label"]): r["duplex"].upper() for r in rows}
     for pi, panel in enumerate(panels):
         ax = axes[0][pi]
         pkeys = [k for k in keys if k[0] == panel]
         labels = sorted({k[2] for k in pkeys}, key=method_rank)
         curves_here = [c for c in curve_names if any(k[1] == c for k in pkeys)]
+        bound_labelled = False
         for key in pkeys:
             _, curve, label = key
             xs = sorted(stats[key])
@@ -173,6 +209,16 @@ def plot_lines(experiment, rows, out_png):
             ax.errorbar([x * x_scale for x in xs], means, yerr=cis, color=color, linestyle=style, marker=marker,
                         markersize=5, capsize=3, linewidth=1.4,
                         label=series_name(curve, label, curve_labels, len(curves_here), len(labels)))
+            bound_key = (panel, curve, duplex_of.get((curve, label), ""))
+            if bound_key in bounds:
+                by_x = bounds.pop(bound_key)  # once per curve and mode
+                bxs = sorted(by_x)
+                # Thin, pale and short-dashed with hollow markers of its served curve, so that it
+                # never reads as a served curve; one legend entry for all of them.
+                ax.plot([x * x_scale for x in bxs], [by_x[x] for x in bxs], color=color, linestyle=(0, (2, 2)),
+                        linewidth=0.9, alpha=0.7, marker=marker, markersize=7, markerfacecolor="none",
+                        label=None if bound_labelled else "upper bound (thin dashes, hollow markers)")
+                bound_labelled = True
         ax.set_xlabel(plot.get("xlabel", experiment.get("x", {}).get("param", "x")))
         ax.set_ylabel(plot.get("ylabel", Y_LABELS.get(column, column)))
         if column == "served_percent":
