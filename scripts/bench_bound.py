@@ -6,7 +6,8 @@
 Table 1 (always): for each size, `uavrelay bound SCENARIO --duplex D --json` on R generated
 scenarios (seeds 1..R): the MEDIAN CPU seconds of the bound process (user + system, from
 getrusage of the child), the median wall seconds, the methods reported and the bounds.
-Sizes: paper-default (K 20, N 70) and fig10 with area 800, K 100, N 300.
+Sizes: paper-default (K 20, N 70) and fig10 with area 800, K 100, N 300 (also with Figure 4's
+rate threshold, 1.2 Mbit/s, which adds the uplink-share columns).
 
 Table 2 (--gap-table): `uavrelay solve --quiet` (max-served, SCA, the bound on) against the
 bound: paper-default seeds 1-10, fig3 and fig7 seed 1, and a cache-limited case
@@ -29,6 +30,8 @@ import time
 SIZES = [
     ("paper-default K 20 N 70", "paper-default", []),
     ("fig10 area 800 K 100 N 300", "fig10", ["--set", "area=800", "--set", "K=100", "--set", "N=300"]),
+    ("same, r_thresh 1.2 Mbit/s", "fig10",
+     ["--set", "area=800", "--set", "K=100", "--set", "N=300", "--set", "rate_threshold_mbps=1.2"]),
 ]
 GAP_CASES = (
     [(f"paper-default seed {s}", "paper-default", s, []) for s in range(1, 11)]

@@ -304,6 +304,32 @@ TEST(Bound, MoreCachePowerOrLongerWindowsNeverLowerTheBound) {
   }
 }
 
+TEST(Bound, ATimeLimitNeverGivesALowerBoundThanTheOptimum) {
+  // Whatever CBC has done when stopped, the answer is a bound: never below the MILP's optimum,
+  // and flagged as not optimal unless it is.
+  GeneratorRequest req;
+  req.preset = "fig10";
+  req.seed = 2;
+  req.overrides = {{"K", "40"}, {"N", "100"}, {"cache_mbit", "300"}};
+  const Scenario s = generate_scenario(req);
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult optimal = bound(s, d);
+    ASSERT_TRUE(optimal.milp_optimal) << to_string(d);
+    for (double limit : {1e-3, 0.02}) {
+      BoundSettings quick;
+      quick.time_limit_s = limit;
+      const BoundResult b = bound(s, d, quick);
+      EXPECT_GE(b.upper_bound, optimal.upper_bound) << to_string(d) << " " << limit;
+      EXPECT_GE(b.throughput_upper_bound_mbit, optimal.throughput_upper_bound_mbit * (1 - 1e-9)) << limit;
+      EXPECT_TRUE(b.method == "milp" || b.method == "milp-time-limit" || b.method == "knapsack") << b.method;
+      EXPECT_EQ(b.milp_optimal, b.method == "milp");
+      if (b.milp_optimal) {
+        EXPECT_EQ(b.upper_bound, optimal.upper_bound);
+      }
+    }
+  }
+}
+
 // ---- In solve ----
 
 TEST(Bound, SolveReportsTheBoundAndItsGap) {

@@ -186,7 +186,8 @@ class LinearProgram {
       outcome.best_bound = any_integer ? std::min(Cbc_getObjValue(model.get()), Cbc_getBestPossibleObjValue(model.get()))
                                        : Cbc_getObjValue(model.get());
       outcome.usable_bound = std::isfinite(outcome.best_bound);
-    } else if (any_integer && !Cbc_isInitialSolveAbandoned(model.get())) {
+    } else if (any_integer && Cbc_isInitialSolveProvenOptimal(model.get())) {
+      // Stopped by the time limit after the root LP: CBC's best bound is valid.
       outcome.best_bound = Cbc_getBestPossibleObjValue(model.get());
       outcome.usable_bound = std::isfinite(outcome.best_bound) && std::abs(outcome.best_bound) < 1e29;
     }
