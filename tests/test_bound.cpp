@@ -300,6 +300,11 @@ TEST(Bound, MoreCachePowerOrLongerWindowsNeverLowerTheBound) {
       more = base;
       more.max_speed_mps *= 1.5;
       expect_not_lower(more, "V x1.5");
+      more = base;
+      more.rsi /= 10;  // less self-interference (FD's time-sharing rows)
+      expect_not_lower(more, "rho_RSI / 10");
+      more.rsi = 0;
+      expect_not_lower(more, "rho_RSI = 0");
     }
   }
 }
@@ -328,6 +333,35 @@ TEST(Bound, ATimeLimitNeverGivesALowerBoundThanTheOptimum) {
       }
     }
   }
+}
+
+TEST(Bound, SelfInterferenceTightensFullDuplexButNeverBelowAnSCAPlan) {
+  // At rho_RSI -80 dB a full-power downlink drowns every uplink of its slot (interference
+  // ~39 dB above the noise), so FD must time-share: the time-sharing rows lower the FD bound
+  // on a large scenario, and an SCA plan of the paper default (which overlaps uplinks and
+  // downlinks) still fits under it.
+  GeneratorRequest req;
+  req.preset = "fig10";
+  req.seed = 2;
+  req.overrides = {{"K", "40"}, {"N", "100"}, {"cache_mbit", "300"}};
+  Scenario big = generate_scenario(req);
+  const BoundResult with_si = bound(big, Duplex::FD);
+  big.rsi = 0;
+  const BoundResult without_si = bound(big, Duplex::FD);
+  EXPECT_LT(with_si.throughput_upper_bound_mbit, without_si.throughput_upper_bound_mbit * 0.99);
+  EXPECT_LE(with_si.upper_bound, without_si.upper_bound);
+
+  GeneratorRequest paper;
+  paper.preset = "paper-default";
+  paper.seed = 1;
+  const Scenario s = generate_scenario(paper);
+  Settings settings;
+  settings.compute_bound = false;
+  const SolveResult r = solve(s, settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  const BoundResult b = bound(s, Duplex::FD);
+  EXPECT_LE(r.evaluation.served, b.upper_bound);
+  EXPECT_LE(r.evaluation.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9));
 }
 
 // ---- In solve ----

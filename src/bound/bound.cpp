@@ -48,6 +48,12 @@ struct Capacities {
   std::vector<std::vector<double>> threshold_share;
   double cache_mbit = 0;              // C plus the evaluator's tolerance
   std::vector<bool> servable;         // false: the preprocessing proves k is never served
+  // FD self-interference ((R7) of docs/BOUND.md): levels P_0 = 0 < ... < P_L of the
+  // downlink power in a slot, and per slot n and interval l = [P_l, P_l+1]: the downlink
+  // Mbit at P_l+1 and, per device, the full-band uplink Mbit under interference phi P_l.
+  std::vector<double> power_levels_w;
+  std::vector<std::vector<double>> downlink_at_level_mbit;  // [i][l], l = 0..L-1 (at P_l+1)
+  std::vector<std::vector<std::vector<double>>> uplink_at_level_mbit;  // [k][i][l] (at P_l)
 };
 
 // Ingredient 1: slot n lies within V delta (n - 1) of q_I and V delta (N - n) of q_F (each step
@@ -69,8 +75,36 @@ double full_band_mbit(const Scenario& s, double power_w, double ground_distance_
   return link_rate_bps(1.0, s.bandwidth_hz, snr) * s.slot_s / kBitsPerMbit;
 }
 
+// Mbit per slot of an uplink with the whole band under interference phi * P (W).
+double uplink_mbit_under_interference(const Scenario& s, double power_w, double ground_distance_m,
+                                      double interfering_w) {
+  const double d2 = s.altitude_m * s.altitude_m + ground_distance_m * ground_distance_m;
+  const double snr = link_snr(std::exp(-kEulerGamma), s.ref_gain, power_w, d2, s.pathloss_exponent,
+                              s.noise_w + s.rsi * interfering_w);
+  return link_rate_bps(1.0, s.bandwidth_hz, snr) * s.slot_s / kBitsPerMbit;
+}
+
+// Downlink power levels for the FD time-sharing rows: interference-to-noise ratios
+// phi P / sigma^2 of 0 and 10^(j/2) (a grid fixed in absolute terms, so that more P_U only
+// adds levels and never moves one), up to P_U (1 + tol).
+std::vector<double> fd_power_levels(const Scenario& s) {
+  std::vector<double> levels{0.0};
+  const double top = s.uav_power_w * (1 + kTolerance);
+  if (s.rsi <= 0) return {0.0, top};
+  for (int j = -2; j <= 20; ++j) {
+    const double p = std::pow(10.0, j / 2.0) * s.noise_w / s.rsi;
+    if (p >= top) break;
+    levels.push_back(p);
+  }
+  levels.push_back(top);
+  return levels;
+}
+
 Capacities capacities(const Scenario& s, Duplex duplex) {
   Capacities c;
+  const bool fd_interference = duplex == Duplex::FD && s.rsi > 0;
+  if (fd_interference) c.power_levels_w = fd_power_levels(s);
+  const int num_intervals = static_cast<int>(c.power_levels_w.size()) - 1;
   c.num_devices = s.num_devices();
   c.num_slots = s.slots;
   const auto regions = reachable_regions(s);
@@ -78,6 +112,11 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
   for (int i = 0; i < s.slots; ++i) {
     const double d = bound_detail::distance_to_intersection(regions[i].first, regions[i].second, s.gateway_m);
     c.downlink_mbit[i] = full_band_mbit(s, s.uav_power_w * (1 + kTolerance), d) * (1 + kTolerance);
+    if (fd_interference) {
+      c.downlink_at_level_mbit.emplace_back();
+      for (int l = 0; l < num_intervals; ++l)
+        c.downlink_at_level_mbit[i].push_back(full_band_mbit(s, c.power_levels_w[l + 1], d) * (1 + kTolerance));
+    }
   }
   c.cache_mbit = (s.cache_bits + kTolerance * std::max(s.cache_bits, kMinBits)) / kBitsPerMbit;
   if (s.rate_threshold_bps > 0) c.threshold_share.assign(c.num_devices, std::vector<double>(s.slots, 0.0));
@@ -88,12 +127,17 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
     c.data_mbit.push_back(dev.data_bits / kBitsPerMbit);
     c.needed_mbit.push_back((dev.data_bits - kTolerance * std::max(dev.data_bits, kMinBits)) / kBitsPerMbit);
     std::vector<double> up(s.slots, 0.0);
+    std::vector<std::vector<double>> up_levels(fd_interference ? s.slots : 0);
     double up_total = 0, down_total = 0;
     bool threshold_reachable = true;
     for (int n = w.uplink_first; n <= w.uplink_last; ++n) {
       const int i = n - 1;
       const double d = bound_detail::distance_to_intersection(regions[i].first, regions[i].second, dev.position_m);
       up[i] = full_band_mbit(s, dev.power_w * (1 + kTolerance), d);
+      if (fd_interference)
+        for (int l = 0; l < num_intervals; ++l)
+          up_levels[i].push_back(
+              uplink_mbit_under_interference(s, dev.power_w * (1 + kTolerance), d, c.power_levels_w[l]));
       up_total += up[i] * (1 + kTolerance);
       if (s.rate_threshold_bps > 0) {
         // r1 >= r_thresh (1 - tol) needs a1 >= that over the full-band rate (Figure 4).
@@ -104,6 +148,7 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
     }
     for (int n = w.downlink_first; n <= w.downlink_last; ++n) down_total += c.downlink_mbit[n - 1];
     c.uplink_mbit.push_back(std::move(up));
+    c.uplink_at_level_mbit.push_back(std::move(up_levels));
     // A served device holds all its bits at the end of its uplink window, before any can
     // leave (the downlink window starts after it): S_k <= C.
     c.servable.push_back(w.uplink_length() > 0 && w.downlink_length() > 0 && threshold_reachable &&
@@ -264,6 +309,47 @@ BitsModel bits_model(const Capacities& c, const std::vector<bool>& included) {
   return m;
 }
 
+// (R7) of docs/BOUND.md (FD): in slot n the useful downlink power P (of the devices whose downlink
+// window holds n) interferes with every uplink of the slot (no device is in both windows in
+// FD). With P in [P_l, P_l+1]: the downlinks carry at most F_l = downlink Mbit at P_l+1, and
+// the uplinks need shares sum_k u_k / G_k(P_l) <= 1 + tol, which is at least
+// m_l * sum_k u_k / G_k(0) with m_l = min_k G_k(0) / G_k(P_l) >= 1 (G_k: full-band Mbit, best
+// point). Relaxed by time-sharing over the intervals (lambda_l >= 0, sum <= 1, the convex hull
+// of the disjunction): sum_k u_k / G_k(0) = sum_l w_l, m_l w_l <= (1 + tol) lambda_l,
+// sum_k v_k <= sum_l F_l lambda_l.
+void add_fd_time_sharing(BitsModel& m, const Capacities& c, const std::vector<bool>& included) {
+  const int num_intervals = static_cast<int>(c.power_levels_w.size()) - 1;
+  if (num_intervals < 1) return;
+  for (int i = 0; i < c.num_slots; ++i) {
+    std::vector<std::pair<int, double>> uplink, downlink;
+    std::vector<double> worst(num_intervals, INFINITY);
+    for (int k = 0; k < c.num_devices; ++k) {
+      if (!included[k]) continue;
+      if (m.up[k][i] >= 0) {
+        uplink.push_back({m.up[k][i], 1.0 / c.uplink_mbit[k][i]});
+        for (int l = 0; l < num_intervals; ++l)
+          worst[l] = std::min(worst[l], c.uplink_mbit[k][i] / c.uplink_at_level_mbit[k][i][l]);
+      }
+      if (m.down[k][i] >= 0) downlink.push_back({m.down[k][i], 1.0});
+    }
+    if (uplink.empty() || downlink.empty()) continue;  // no interference to trade in this slot
+    std::vector<std::pair<int, double>> lambdas, levels;
+    for (int l = 0; l < num_intervals; ++l) {
+      const int lambda = m.lp.add_column(0, 1, 0);
+      const int w = m.lp.add_column(0, kInf, 0);
+      lambdas.push_back({lambda, 1.0});
+      levels.push_back({w, -1.0});
+      // m_l shaved by 1e-9 relative for rounding: a smaller m only loosens the row.
+      m.lp.add_row({{w, std::max(1.0, worst[l] * (1 - 1e-9))}, {lambda, -(1 + kTolerance)}}, -kInf, 0);
+      downlink.push_back({lambda, -c.downlink_at_level_mbit[i][l]});
+    }
+    m.lp.add_row(lambdas, -kInf, 1);
+    uplink.insert(uplink.end(), levels.begin(), levels.end());
+    m.lp.add_row(uplink, -kInf, 0);
+    m.lp.add_row(downlink, -kInf, 0);
+  }
+}
+
 // Uplink shares: sum_k a1[k][n] <= 1 (+ tol) with u <= a1 * full-band Mbit. Without a
 // threshold a1 is projected out (a1 = u / cap); with one, a1 is a column bounded below by
 // threshold_share * z_k.
@@ -284,6 +370,7 @@ void add_uplink_shares(BitsModel& m, const Capacities& c, const std::vector<bool
     }
     m.lp.add_row(row, -kInf, 1 + kTolerance);
   }
+  add_fd_time_sharing(m, c, included);
 }
 
 // The cardinality knapsack of the simple bound: the smallest S_k first, while they fit in the
