@@ -368,7 +368,6 @@ class Engine {
  private:
   const Scenario& scenario_;
   const Settings& settings_;
-  int served_target_ = -1;
   const ProgressCallback& progress_;
   ScaledProblem problem_;
   std::vector<bool> servable_;
@@ -376,6 +375,7 @@ class Engine {
   std::vector<IterationRecord> history_;
   int ipopt_iterations_ = 0;
   double deadline_fraction_ = 1.0;
+  int served_target_ = -1;
 };
 
 struct Certified {
