@@ -15,6 +15,7 @@ option(UAVRELAY_BUILD_EXAMPLES "Build the examples" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
@@ -49,10 +50,10 @@ target_include_directories(uavrelay
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
-# Ipopt is a private dependency: no public header includes it.
+# Ipopt, CBC and SuiteSparse are private dependencies: no public header includes them.
 target_include_directories(uavrelay SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::IPOPT ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
+  PRIVATE PkgConfig::IPOPT PkgConfig::CBC ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
 # The Python extension is a shared object that links the library in.
 if(UAVRELAY_BUILD_PYTHON)
   set_target_properties(uavrelay PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,10 +3,13 @@
 #
 #   bash scripts/bench.sh BUILD_DIR          e.g.  bash scripts/bench.sh build
 #
-# Solve-time table: for each size (K, N), duplex, method and objective, solve R random
-# paper-default scenarios (seeds 1..R) with `uavrelay solve --quiet --log` and report the
-# MEDIAN over seeds of the solve time, SCA iterations and Ipopt iterations (read from the solve
-# summary), the mean served count and how many runs converged. The table is printed and written
+# Solve-time table: for each size (K, N), duplex, method, objective and subproblem backend,
+# solve R random paper-default scenarios (seeds 1..R) with `uavrelay solve --quiet --log` and
+# report the MEDIAN over seeds of the CPU seconds (user + system, from /usr/bin/time), the wall
+# seconds, SCA iterations and subproblem iterations (Newton steps of the interior-point method,
+# Ipopt iterations of Ipopt), the mean served count and the statuses; and, where both backends
+# ran on the same scenarios, the median over seeds of the CPU-time ratio ipopt / ipm, each pair
+# measured back to back in the same run. The table is printed and written
 # to BUILD_DIR/bench/solve-table.md; every run's scenario, plan, log and summary are kept in
 # BUILD_DIR/bench/solve-runs/.
 #
@@ -16,6 +19,10 @@
 #   BENCH_DUPLEX      duplex modes                                      [fd hd]
 #   BENCH_METHODS     any of: sca fixed-trajectory fixed-resources      [sca]
 #   BENCH_OBJECTIVES  any of: max-served max-throughput                 [max-served]
+#   BENCH_BACKENDS    subproblem backends, any of: ipm ipopt            [ipm ipopt]
+#   BENCH_IPOPT_MAX_K sizes with K above this run the ipm backend only  [40]
+#                     (Ipopt needs ~700 s per solve at K 60, hours at K 100)
+#   BENCH_SET         extra --set NAME=VALUE words for every solve      []
 #   BENCH_MICRO       0 skips the Google Benchmark programs             [1]
 #   BENCH_TIME_LIMIT  --time-limit of each solve in seconds, 0 = none   [0]
 #   PYTHON            python3 for the medians (stdlib only)             [/usr/bin/python3]
@@ -35,6 +42,9 @@ sizes=${BENCH_SIZES:-10x40 20x70 40x100 60x160}
 duplexes=${BENCH_DUPLEX:-fd hd}
 methods=${BENCH_METHODS:-sca}
 objectives=${BENCH_OBJECTIVES:-max-served}
+backends=${BENCH_BACKENDS:-ipm ipopt}
+ipopt_max_k=${BENCH_IPOPT_MAX_K:-40}
+extra_set=${BENCH_SET:-}
 micro=${BENCH_MICRO:-1}
 time_limit=${BENCH_TIME_LIMIT:-0}
 python=${PYTHON:-/usr/bin/python3}
@@ -75,7 +85,20 @@ path, seeds, cores, limit = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.arg
 rows = list(csv.DictReader(open(path), delimiter="\t"))
 groups = {}
 for r in rows:
-    groups.setdefault((int(r["K"]), int(r["N"]), r["duplex"], r["method"], r["objective"]), []).append(r)
+    groups.setdefault((int(r["K"]), int(r["N"]), r["duplex"], r["method"], r["objective"], r["backend"]), []).append(r)
+# CPU-time ratio ipopt / ipm per scenario (same K, N, duplex, method, objective, seed).
+cpu = {}
+for r in rows:
+    if r["exit"] == "0" and r["cpu"]:
+        cpu[(r["K"], r["N"], r["duplex"], r["method"], r["objective"], r["seed"], r["backend"])] = float(r["cpu"])
+def speedup(key):
+    ratios = []
+    for r in groups[key]:
+        base = (r["K"], r["N"], r["duplex"], r["method"], r["objective"], r["seed"])
+        a, b = cpu.get(base + ("ipopt",)), cpu.get(base + ("ipm",))
+        if a and b:
+            ratios.append(a / b)
+    return f"{statistics.median(ratios):.1f}x (n={len(ratios)})" if ratios else "-"
 
 def med(rs, key, fmt):
     v = [float(r[key]) for r in rs if r[key] not in ("", None)]
@@ -87,38 +110,38 @@ print(f"{time.strftime('%Y-%m-%d %H:%M')}, {cores} core(s), shared machine: time
       "Windows scaled to N (s_k <= round(15N/70), e_k in [round(25N/70), round(50N/70)])."
       + (f" Time limit {limit:g} s per solve." if limit > 0 else ""))
 print()
-print("| K | N | duplex | method | objective | runs | median s | median SCA it | median Ipopt it | mean served | converged | other status |")
-print("|--:|--:|:--|:--|:--|--:|--:|--:|--:|--:|--:|:--|")
+print("| K | N | duplex | method | objective | backend | runs | median CPU s | median wall s | median SCA it | median subproblem it | mean served | statuses | ipopt / ipm CPU |")
+print("|--:|--:|:--|:--|:--|:--|--:|--:|--:|--:|--:|--:|:--|--:|")
 # Rows: by objective, then method (in the order asked for), then size, then duplex.
 order = {}
 for r in rows:
-    for col in ("objective", "method", "duplex"):
+    for col in ("objective", "method", "duplex", "backend"):
         order.setdefault((col, r[col]), len(order))
 for key in sorted(groups, key=lambda g: (order[("objective", g[4])], order[("method", g[3])], g[0], g[1],
-                                         order[("duplex", g[2])])):
+                                         order[("duplex", g[2])], order[("backend", g[5])])):
     rs = groups[key]
     ok = [r for r in rs if r["exit"] == "0"]
     served = [float(r["served"]) for r in ok if r["served"]]
     mean_served = f"{statistics.mean(served):.2f} / {key[0]}" if served else "-"
-    conv = sum(r["status"] == "converged" for r in rs)
-    others = {}
+    statuses = {}
     for r in rs:
-        if r["status"] != "converged":
-            others[r["status"]] = others.get(r["status"], 0) + 1
-    other = ", ".join(f"{n} {s}" for s, n in others.items()) or "-"
+        statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    status_text = ", ".join(f"{n} {s}" for s, n in sorted(statuses.items())) or "-"
     failed = len(rs) - len(ok)
     runs = f"{len(rs)}" + (f" ({failed} failed)" if failed else "")
-    print(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {runs} | {med(ok, 'seconds', '{:.2f}')} "
-          f"| {med(ok, 'sca', '{:g}')} | {med(ok, 'ipopt', '{:g}')} | {mean_served} | {conv} / {len(rs)} | {other} |")
+    ratio = speedup(key) if key[5] == "ipm" else ""
+    print(f"| {key[0]} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {key[5]} | {runs} | {med(ok, 'cpu', '{:.2f}')} "
+          f"| {med(ok, 'seconds', '{:.2f}')} | {med(ok, 'sca', '{:g}')} | {med(ok, 'ipopt', '{:g}')} | {mean_served} "
+          f"| {status_text} | {ratio} |")
 EOF
 }
 
 # ---- Solve-time table ----
 count_words() { set -- $1; echo $#; }
 total=$(( $(count_words "$sizes") * $(count_words "$duplexes") * $(count_words "$methods") *
-          $(count_words "$objectives") * seeds ))
+          $(count_words "$objectives") * $(count_words "$backends") * seeds ))
 results=$benchdir/solve-runs.tsv
-printf 'K\tN\tduplex\tmethod\tobjective\tseed\texit\tstatus\tserved\tK_total\tseconds\tsca\tipopt\n' > "$results"
+printf 'K\tN\tduplex\tmethod\tobjective\tbackend\tseed\texit\tstatus\tserved\tK_total\tseconds\tcpu\tsca\tipopt\n' > "$results"
 printf '==> solve-time table: %d solves (%s seed(s) per row)\n' "$total" "$seeds" >&2
 
 # The value after the label of one summary line, e.g. `field "$out" served` -> "3 / 3".
@@ -144,16 +167,26 @@ for size in $sizes; do
     for objective in $objectives; do
       for method in $methods; do
         for duplex in $duplexes; do
+         for backend in $backends; do
           i=$((i + 1))
-          tag=K${k}-N${n}-${duplex}-${method}-${objective}-seed${seed}
+          tag=K${k}-N${n}-${duplex}-${method}-${objective}-${backend}-seed${seed}
+          if [ "$backend" = ipopt ] && [ "$k" -gt "$ipopt_max_k" ]; then
+            printf '[%d/%d] %-52s skipped (K > BENCH_IPOPT_MAX_K=%s)\n' "$i" "$total" "$tag" "$ipopt_max_k" >&2
+            continue
+          fi
           rm -f "$runs/$tag".*   # no stale files of an earlier run
+          sets="--set backend=$backend"
+          for kv in $extra_set; do sets="$sets --set $kv"; done
           t0=$(date +%s.%N)
           set +e
-          out=$("$cli" solve "$scenario" --quiet --duplex "$duplex" --method "$method" --objective "$objective" \
+          # shellcheck disable=SC2086
+          out=$(/usr/bin/time -f '%U %S' -o "$runs/$tag.time.txt" "$cli" solve "$scenario" --quiet --duplex "$duplex" \
+                  --method "$method" --objective "$objective" $sets \
                   --time-limit "$time_limit" -o "$runs/$tag.plan.json" --log "$runs/$tag.iterations.csv" 2> "$runs/$tag.stderr.txt")
           code=$?
           set -e
           t1=$(date +%s.%N)
+          cpu=$(awk 'NR == 1 && NF == 2 { printf "%.3f", $1 + $2 }' "$runs/$tag.time.txt" 2> /dev/null || true)
           printf '%s\n' "$out" > "$runs/$tag.summary.txt"
           st=$(field "$out" status); st=${st:-no-summary}
           served=$(field "$out" served)                  # "a / b"
@@ -163,12 +196,14 @@ for size in $sizes; do
           ipopt=$(printf '%s\n' "$iters" | awk '{ print $3 }')
           secs=$(field "$out" time); secs=${secs%% s}    # "X s"
           [ "$code" -eq 0 ] || status=1
-          printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$k" "$n" "$duplex" "$method" "$objective" \
-            "$seed" "$code" "$st" "${served_a:-}" "${served_b:-$k}" "${secs:-}" "${sca:-}" "${ipopt:-}" >> "$results"
+          printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$k" "$n" "$duplex" "$method" \
+            "$objective" "$backend" "$seed" "$code" "$st" "${served_a:-}" "${served_b:-$k}" "${secs:-}" "${cpu:-}" \
+            "${sca:-}" "${ipopt:-}" >> "$results"
           awk -v i="$i" -v t="$total" -v tag="$tag" -v a="$t0" -v b="$t1" -v st="$st" -v sv="${served:-?}" \
-              -v code="$code" -v since="$(( $(date +%s) - bench_start ))" 'BEGIN {
-            printf "[%d/%d] %-44s %7.1f s  served %-9s %s%s  (%d s so far)\n", i, t, tag, b - a, sv, st,
+              -v code="$code" -v cpu="${cpu:-?}" -v since="$(( $(date +%s) - bench_start ))" 'BEGIN {
+            printf "[%d/%d] %-52s %7.1f s (cpu %s)  served %-9s %s%s  (%d s so far)\n", i, t, tag, b - a, cpu, sv, st,
                    code == 0 ? "" : "  EXIT " code, since }' >&2
+         done
         done
       done
     done

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config
   coinor-libipopt-dev       # Ipopt 3.11 (interior point NLP solver, with MUMPS)
   libsuitesparse-dev        # AMD ordering + LDL^T for the interior-point backend
+  coinor-libcbc-dev         # CBC (MILP) for the upper bound of `uavrelay bound`
   nlohmann-json3-dev        # JSON reading and writing
   libcli11-dev              # command-line parsing
   libgtest-dev googletest   # unit tests

@@ -174,17 +174,22 @@ TEST(MaxServed, SpeedVariantsReachTheSameAnswerAsTheReference) {
 }
 
 TEST(MaxServed, TimeLimitStillGivesACertifiedPlan) {
-  // The paper default takes about 2 s here; with 0.2 s the solve stops on the limit (Ipopt is
-  // stopped by wall clock, not only CPU time) and still returns a plan the evaluator passes.
+  // K 40, N 100 takes several seconds here (ten SCA iterations of a 20k-variable subproblem);
+  // with 0.3 s the solve stops on the limit (each subproblem backend is stopped by wall clock)
+  // and still returns a plan the evaluator passes.
   GeneratorRequest req;
   req.preset = "paper-default";
   req.seed = 1;
+  req.overrides = {{"K", "40"}, {"N", "100"}, {"start_max", "21"}, {"end_min", "36"}, {"end_max", "71"}};
   const Scenario s = generate_scenario(req);
-  Settings settings = quiet_settings(Duplex::HD);
-  settings.time_limit_s = 0.2;
-  const SolveResult r = solve(s, settings);
-  EXPECT_EQ(r.status, SolveStatus::TimeLimit) << r.message;
-  expect_certified(s, r);
+  for (Backend backend : {Backend::InteriorPoint, Backend::Ipopt}) {
+    Settings settings = quiet_settings(Duplex::HD);
+    settings.backend = backend;
+    settings.time_limit_s = 0.3;
+    const SolveResult r = solve(s, settings);
+    EXPECT_EQ(r.status, SolveStatus::TimeLimit) << to_string(backend) << ": " << r.message;
+    expect_certified(s, r);
+  }
 }
 
 TEST(MaxServed, StopFlagEndsTheSolveAfterTheCurrentIterationWithACertifiedPlan) {

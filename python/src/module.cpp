@@ -570,6 +570,11 @@ PYBIND11_MODULE(_uavrelay, m) {
       .def_readonly("solve_s", &SolveResult::solve_s, "wall-clock seconds")
       .def_readonly("min_served", &SolveResult::min_served)
       .def_readonly("start_total_throughput_mbit", &SolveResult::start_total_throughput_mbit)
+      .def_readonly("upper_bound", &SolveResult::upper_bound, "most devices any plan can serve (docs/BOUND.md); -1 when not computed")
+      .def_readonly("gap", &SolveResult::gap, "upper_bound minus served; -1 when not computed")
+      .def_readonly("bound_method", &SolveResult::bound_method)
+      .def_readonly("throughput_upper_bound_mbit", &SolveResult::throughput_upper_bound_mbit)
+      .def_readonly("throughput_gap_mbit", &SolveResult::throughput_gap_mbit)
       .def("__repr__", [](const SolveResult& r) {
         return "<uavrelay.SolveResult " + std::string(to_string(r.status)) + ": " + std::to_string(r.evaluation.served) +
                " served>";

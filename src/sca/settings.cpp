@@ -44,6 +44,7 @@ Backend backend_from_string(const std::string& text) {
 const char* to_string(SolveStatus status) {
   switch (status) {
     case SolveStatus::Converged: return "converged";
+    case SolveStatus::Optimal: return "optimal";
     case SolveStatus::IterationLimit: return "iteration-limit";
     case SolveStatus::TimeLimit: return "time-limit";
     case SolveStatus::SubproblemFailed: return "subproblem-failed";
@@ -57,7 +58,7 @@ const char* to_string(SolveStatus status) {
 }
 
 bool has_certified_plan(SolveStatus status) {
-  return status == SolveStatus::Converged || status == SolveStatus::IterationLimit ||
+  return status == SolveStatus::Converged || status == SolveStatus::Optimal || status == SolveStatus::IterationLimit ||
          status == SolveStatus::TimeLimit || status == SolveStatus::SubproblemFailed ||
          status == SolveStatus::Interrupted;
 }
@@ -149,6 +150,7 @@ const std::map<std::string, Setter>& setters() {
       {"ipm_tolerance", [](Settings& s, const std::string& v) { s.ipm_tolerance = parse_double("ipm_tolerance", v); }},
       {"ipm_max_iterations", [](Settings& s, const std::string& v) { s.ipm_max_iterations = parse_int("ipm_max_iterations", v); }},
       {"ipm_print_level", [](Settings& s, const std::string& v) { s.ipm_print_level = parse_int("ipm_print_level", v); }},
+      {"compute_bound", [](Settings& s, const std::string& v) { s.compute_bound = parse_bool("compute_bound", v); }},
       {"ipopt_tolerance", [](Settings& s, const std::string& v) { s.ipopt_tolerance = parse_double("ipopt_tolerance", v); }},
       {"ipopt_max_iterations", [](Settings& s, const std::string& v) { s.ipopt_max_iterations = parse_int("ipopt_max_iterations", v); }},
       {"ipopt_mu_strategy", [](Settings& s, const std::string& v) {

@@ -25,7 +25,8 @@ def test_plan_arrays_have_the_documented_shapes(tiny_fd):
     assert plan.served_ids == ["d1", "d2", "d3"]
     assert plan.duplex == "fd" and plan.objective == "max-served" and plan.method == "sca"
     assert plan.scenario == "example-tiny"
-    assert plan.provenance["status"] == "converged"
+    # 3 of 3 served meets the upper bound: the solve stops there (docs/BOUND.md).
+    assert plan.provenance["status"] == "optimal"
 
 
 def test_plan_json_round_trips(tiny_fd, tmp_path):

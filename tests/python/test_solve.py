@@ -41,7 +41,8 @@ def expect_same_plan_as_cli(scenario_path, tmp_path, duplex, *cli_args, **solve_
 @pytest.mark.parametrize("duplex", ["fd", "hd"])
 def test_tiny_example_same_plan_as_the_cli(tmp_path, duplex):
     result = expect_same_plan_as_cli(TINY, tmp_path, duplex)
-    assert result.status == "converged" and result.served == 3
+    assert result.status == "optimal" and result.served == 3
+    assert result.upper_bound == 3 and result.gap == 0
 
 
 def test_partially_served_scenario_same_plan_as_the_cli(tmp_path):
@@ -60,7 +61,7 @@ def test_fixed_trajectory_method_same_plan_as_the_cli(tmp_path):
 
 def test_result_record(tiny_fd):
     r = tiny_fd
-    assert r.status == "converged" and r.certified
+    assert r.status in ("converged", "optimal") and r.certified
     assert r.served == 3 and r.min_served == 3
     assert "certified 3 served" in r.message
     assert r.sca_iterations == len(r.history) >= 1
@@ -108,7 +109,7 @@ def test_bad_requests_name_the_field(tiny, kwargs, message):
 def test_settings_reach_the_solver(tiny):
     # max_iterations 1 stops the main loop after one SCA iteration, and bools go in as bools.
     r = uavrelay.solve(tiny, "fd", settings={"max_iterations": 1, "relaxation_iterations": 1, "warm_start": True})
-    assert r.status in ("iteration-limit", "converged"), r.message
+    assert r.status in ("iteration-limit", "converged", "optimal"), r.message
     assert sum(1 for h in r.history if h["phase"] in ("relax", "penalty")) == 1
     assert r.plan.provenance["settings"]["warm_start"] is True
 
