@@ -1,5 +1,6 @@
 // Planning: the paper's Algorithms 1-4 by successive convex approximation (inner
-// approximation), each convex subproblem solved by Ipopt, and the benchmark schemes of
+// approximation), each convex subproblem solved by the library's interior-point method (or
+// Ipopt, Settings::backend), and the benchmark schemes of
 // paper Section V by the same engine with some variables fixed.
 #pragma once
 
