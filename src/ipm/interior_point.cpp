@@ -71,6 +71,7 @@ class InteriorPoint {
   // Newton direction for complementarity targets cs (S y), cl (L z_L), cu (U z_U).
   void direction(const std::vector<double>& cs, const std::vector<double>& cl, const std::vector<double>& cu);
   double mean_complementarity() const;
+  double largest_complementarity() const;
   double unscaled_violation(const std::vector<double>& g) const;
   void fill_result(IpmResult& result) const;
 
@@ -250,6 +251,16 @@ void InteriorPoint::residuals() {
   const double count = std::max(1, mi_ + me_ + 2 * nf_);
   const double sd = std::max(100.0, multiplier_sum / count) / 100.0;
   dual_residual_ = inf_norm(rd_) / sd;
+}
+
+double InteriorPoint::largest_complementarity() const {
+  double m = 0;
+  for (int i = 0; i < mi_; ++i) m = std::max(m, s_[i] * y_[i]);
+  for (int f = 0; f < nf_; ++f) {
+    if (has_lower_[f]) m = std::max(m, slack_l_[f] * zl_[f]);
+    if (has_upper_[f]) m = std::max(m, slack_u_[f] * zu_[f]);
+  }
+  return m;
 }
 
 double InteriorPoint::mean_complementarity() const {
@@ -458,12 +469,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     if (it > 0) slowest_step = std::max(slowest_step, seconds_since(step_started));
     step_started = Clock::now();
     const double mu = mean_complementarity();
-    double max_complementarity = 0;
-    for (int i = 0; i < mi_; ++i) max_complementarity = std::max(max_complementarity, s_[i] * y_[i]);
-    for (int f = 0; f < nf_; ++f) {
-      if (has_lower_[f]) max_complementarity = std::max(max_complementarity, slack_l_[f] * zl_[f]);
-      if (has_upper_[f]) max_complementarity = std::max(max_complementarity, slack_u_[f] * zu_[f]);
-    }
+    const double max_complementarity = largest_complementarity();
     IpmIteration rec;
     rec.iteration = it;
     for (int j = 0; j < shape_.num_variables; ++j) rec.objective += shape_.cost[j] * x_[j];
@@ -492,14 +498,13 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
       break;
     }
     // Divergence tests: multipliers without bound while the rows stay violated (no feasible
-    // point: a Farkas certificate in the limit), or variables without bound (no minimum).
-    double x_max = 0;
-    for (int f = 0; f < nf_; ++f) x_max = std::max(x_max, std::abs(x_[var_of_free_[f]]));
+    // point: a Farkas certificate in the limit), or an objective without bound (no minimum).
+    // Not the size of x: a device 1e15 m away has zeta ~ 1e31 inside its bounds.
     if (it == 0) start_objective = rec.objective;
-    if (x_max > 1e15 || rec.objective < start_objective - 1e12 * (1 + std::abs(start_objective))) {
+    if (rec.objective < start_objective - 1e12 * (1 + std::abs(start_objective))) {
       result.history.push_back(rec);
       result.status = IpmStatus::Unbounded;
-      result.message = "the variables or the objective grow without bound";
+      result.message = "the objective decreases without bound";
       break;
     }
     if (it >= 20 && primal_residual_ > 1e-6 && std::max(inf_norm(y_), inf_norm(w_)) > 1e12) {
@@ -676,12 +681,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
       result.status != IpmStatus::Unbounded) {
     // Stopped short of the tolerance (a limit, or a factorization that failed because the
     // iterate is at the end of its path): the point is still a solution if it is close.
-    double max_complementarity = 0;
-    for (int i = 0; i < mi_; ++i) max_complementarity = std::max(max_complementarity, s_[i] * y_[i]);
-    for (int f = 0; f < nf_; ++f) {
-      if (has_lower_[f]) max_complementarity = std::max(max_complementarity, slack_l_[f] * zl_[f]);
-      if (has_upper_[f]) max_complementarity = std::max(max_complementarity, slack_u_[f] * zu_[f]);
-    }
+    const double max_complementarity = largest_complementarity();
     const double acceptable = settings_.acceptable_tolerance;
     if (primal_residual_ <= acceptable && dual_residual_ <= acceptable && max_complementarity <= acceptable &&
         unscaled_violation(g_) <= acceptable) {
