@@ -1,6 +1,6 @@
 // `uavrelay simulate SCENARIO PLAN [--trials T] [--seed S] [--rician-k-db G | --rician-k G]
 //  [--loop-fading none|rayleigh] [--threads N] [--json]`: Monte Carlo fading simulation of a
-// plan (docs/SIMULATE.md). Exit 0 done, 2 bad input.
+// plan (docs/SIMULATE.md). Exit 0 done, 1 the plan is invalid (without --allow-invalid), 2 bad input.
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "uavrelay/evaluate.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/simulate.hpp"
@@ -30,6 +31,7 @@ struct SimulateSettings {
   std::string loop_fading = "none";
   int threads = 0;
   bool json = false;
+  bool allow_invalid = false;
 };
 
 std::string number_text(double value) {
@@ -92,6 +94,16 @@ int run_simulate(const SimulateSettings& settings) {
   require_readable(settings.plan_path);
   const Scenario scenario = read_scenario(settings.scenario_path);
   const Plan plan = read_plan(settings.plan_path);
+  check_plan_shape(scenario, plan);
+  // The simulation assumes a plan the model allows: an invalid one (powers or bandwidths out
+  // of range, a false claim) gives numbers that mean nothing, so it is refused unless asked.
+  const Evaluation evaluation = evaluate(scenario, plan);
+  if (!evaluation.valid && !settings.allow_invalid) {
+    std::cerr << evaluation_report(scenario, evaluation);
+    std::cerr << "error: " << settings.plan_path
+              << ": the plan does not pass the evaluator (reasons above); not simulated (--allow-invalid to simulate it anyway)\n";
+    return kExitInvalidPlan;
+  }
   const SimulationResult result = simulate(scenario, plan, options);
   std::cout << (settings.json ? simulation_to_json_text(result) : simulation_report(result));
   return kExitOk;
@@ -122,7 +134,10 @@ void register_simulate(CLI::App& app, int& exit_code) {
   sub->add_option("--threads", settings->threads, "Worker threads (0 = all hardware threads); never changes a number")
       ->capture_default_str();
   sub->add_flag("--json", settings->json, "Print the result as one JSON object instead of the table");
-  sub->footer("Exit status: 0 done, 2 unreadable or invalid input. See docs/SIMULATE.md.");
+  sub->add_flag("--allow-invalid", settings->allow_invalid,
+                "Simulate a plan that does not pass the evaluator (by default it is refused with exit 1)");
+  sub->footer("Exit status: 0 done, 1 the plan does not pass the evaluator (see --allow-invalid), "
+              "2 unreadable or invalid input. See docs/SIMULATE.md.");
   sub->callback([settings, k_linear, &exit_code] {
     settings->rician_k_linear_given = k_linear->count() > 0;
     exit_code = run_guarded([settings] { return run_simulate(*settings); });

@@ -93,6 +93,11 @@ int run_solve(const SolveOptions& o) {
     for (const auto& b : bad) problems.push_back({"settings", b});
     throw InputError(problems);
   }
+  // Checked before solving: a long solve must not end by destroying its own input.
+  std::string out = o.output_path;
+  if (out.empty()) out = std::filesystem::path(o.scenario_path).stem().string() + ".plan.json";
+  refuse_output_onto_input("-o", out, {o.scenario_path, o.start_path});
+  refuse_output_onto_input("--log", o.log_path, {o.scenario_path, o.start_path, out});
   Plan start;
   const bool has_start = !o.start_path.empty();
   if (has_start) start = read_plan(o.start_path);
@@ -108,12 +113,20 @@ int run_solve(const SolveOptions& o) {
   SolveResult result = solve(scenario, settings, progress, has_start ? &start : nullptr);
   if (!o.log_path.empty()) {
     std::ofstream log(o.log_path);
-    if (!log) throw InputError({{"--log", "cannot write " + o.log_path}});
+    if (!log) throw IoError(o.log_path, "cannot open file for writing (--log)");
     log << history_to_csv(result.history);
+    log.close();
+    if (!log) throw IoError(o.log_path, "error while writing (--log; disk full?)");
   }
   print_summary(scenario, settings, result);
   if (!has_certified_plan(result.status)) {
     std::fprintf(stderr, "error: solver failed (%s): %s\n", to_string(result.status), result.message.c_str());
+    return kExitSolverFailed;
+  }
+  // A plan that serves nobody after a failed subproblem is the solver failing, not an answer.
+  if (result.status == SolveStatus::SubproblemFailed && result.evaluation.served == 0) {
+    std::fprintf(stderr, "error: solver failed (%s) and its last certified point serves no device; no plan written: %s\n",
+                 to_string(result.status), result.message.c_str());
     return kExitSolverFailed;
   }
   if (!result.evaluation.valid) {  // the library certifies; this is the last line of defence
@@ -122,8 +135,6 @@ int run_solve(const SolveOptions& o) {
   }
   result.plan.scenario = scenario.name;
   result.plan.provenance_json = provenance(settings, result);
-  std::string out = o.output_path;
-  if (out.empty()) out = std::filesystem::path(o.scenario_path).stem().string() + ".plan.json";
   write_plan(result.plan, out);
   std::printf("%-22s %s\n", "plan", out.c_str());
   return kExitOk;

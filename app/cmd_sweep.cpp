@@ -54,7 +54,12 @@ int run_sweep_command(const SweepCliOptions& c) {
   o.dry_run = c.dry_run;
   o.progress_interval_s = c.progress_s;
   const SweepSummary s = run_sweep(o, std::cerr);
-  return s.interrupted ? kExitInterrupted : kExitOk;
+  if (s.interrupted) return kExitInterrupted;
+  if (s.io_errors > 0) {
+    std::cerr << "error: " << s.io_errors << " run(s) could not write their files (disk full?); they are redone next time\n";
+    return kExitIoError;
+  }
+  return kExitOk;
 }
 
 // The directory holding scripts/: $UAVRELAY_SOURCE_DIR, next to the executable (build dirs

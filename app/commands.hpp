@@ -1,11 +1,13 @@
 // The thin CLI: each subcommand lives in its own cmd_*.cpp and registers itself here.
 // A subcommand parses flags, fills settings, calls the library and maps the outcome to an
-// exit code: 0 ok, 1 "the answer is no" (e.g. an invalid plan), 2 bad input, 3 solver failed.
+// exit code: 0 ok, 1 "the answer is no" (e.g. an invalid plan), 2 bad input, 3 solver failed,
+// 4 an output could not be written.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace uavrelay::cli {
 
@@ -13,6 +15,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitInvalidPlan = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitSolverFailed = 3;
+constexpr int kExitIoError = 4;  // an output could not be written (disk full, permissions)
 
 // Each register function adds one subcommand to `app`; when it runs, it stores its exit code
 // in `exit_code`.
@@ -22,8 +25,13 @@ void register_solve(CLI::App& app, int& exit_code);
 void register_simulate(CLI::App& app, int& exit_code);
 void register_sweep(CLI::App& app, int& exit_code);  // sweep, merge, plot
 
-// Runs `body`, turning uavrelay::InputError and file errors into messages on stderr and
-// kExitBadInput. Every subcommand wraps its work in it.
+// Refuses (InputError naming `flag`, exit 2) when the output path `output` is the same file
+// as one of `inputs` (also through another spelling or a link): writing would destroy it.
+void refuse_output_onto_input(const std::string& flag, const std::string& output,
+                              const std::vector<std::string>& inputs);
+
+// Runs `body`, turning uavrelay::InputError into messages on stderr and kExitBadInput,
+// uavrelay::IoError into kExitIoError, anything else into kExitSolverFailed. Every subcommand wraps its work in it.
 int run_guarded(const std::function<int()>& body);
 
 }  // namespace uavrelay::cli

@@ -1,10 +1,21 @@
 // uavrelay command line: parse, dispatch to a subcommand, return its exit code.
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "uavrelay/scenario.hpp"
 
 namespace uavrelay::cli {
+
+void refuse_output_onto_input(const std::string& flag, const std::string& output,
+                              const std::vector<std::string>& inputs) {
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (!output.empty() && !input.empty() && std::filesystem::equivalent(output, input, ec) && !ec)
+      throw uavrelay::InputError({{flag, "\"" + output + "\" is an input file (" + input + "); it would be overwritten"}});
+  }
+}
 
 int run_guarded(const std::function<int()>& body) {
   try {
@@ -13,6 +24,9 @@ int run_guarded(const std::function<int()>& body) {
     for (const auto& p : e.problems()) std::cerr << "error: " << p.to_string() << "\n";
     if (e.problems().empty()) std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitIoError;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitSolverFailed;
@@ -40,6 +54,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
+  }
+  // A full disk or a closed pipe shows only here, when the buffers are flushed: a report
+  // that did not reach its reader is a failure, not exit 0.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "error: cannot write to standard output (disk full or pipe closed?)\n");
+    return kExitIoError;
   }
   return exit_code;
 }

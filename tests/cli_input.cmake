@@ -49,7 +49,10 @@ uavrelay_bad_generate_test(not_key_value [=[--set: expected key=value]=] --set K
 uavrelay_bad_generate_test(range_past_last_slot [=[--set end_max: must be <= N \(70\)]=] --set end_max=80)
 uavrelay_bad_generate_test(unreachable_end [=[uav\.end_m: unreachable]=] --set N=5 --set start_max=3 --set end_min=4 --set end_max=5)
 uavrelay_bad_generate_test(negative_seed [=[--seed: expected a whole number]=] --seed -1)
-uavrelay_bad_generate_test(unwritable_output [=[cannot open file for writing]=] -o /nonexistent-dir/x.json)
+# An output that cannot be written is an I/O error (exit 4), not bad input.
+add_test(NAME cli_input_generate_unwritable_output
+         COMMAND ${_input_expect} 4 [=[nonexistent-dir/x\.json: cannot open file for writing]=] --
+                 ${UAVRELAY_CLI_EXE} generate -o /nonexistent-dir/x.json)
 
 # Good requests: --list works, and the same request writes the same bytes (another seed does not).
 add_test(NAME cli_input_generate_list COMMAND ${_input_expect} 0 [=[fig11]=] -- ${UAVRELAY_CLI_EXE} generate --list)

@@ -487,7 +487,8 @@ TEST(ScenarioJson, WriteAndReadAFile) {
   write_scenario(s, path);
   EXPECT_EQ(file_text(path), scenario_to_json_text(s));
   EXPECT_EQ(read_scenario(path).devices[2].id, "d3");
-  EXPECT_THROW(write_scenario(s, "/nonexistent-dir/x.json"), InputError);
+  // A write that fails is an I/O error, not bad input (issue 12).
+  EXPECT_THROW(write_scenario(s, "/nonexistent-dir/x.json"), IoError);
 }
 
 }  // namespace

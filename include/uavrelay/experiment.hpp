@@ -159,6 +159,8 @@ struct SweepOptions {
 
 struct SweepSummary {
   std::size_t selected = 0, already_done = 0, ran = 0, failed = 0;
+  // Runs whose files could not be written (disk full...): not recorded, redone next time.
+  std::size_t io_errors = 0;
   bool interrupted = false;
 };
 

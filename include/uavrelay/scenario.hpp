@@ -72,7 +72,30 @@ class InputError : public std::runtime_error {
   std::vector<InputProblem> problems_;
 };
 
-// Checks every rule of MODEL.md / FORMATS.md on a scenario and returns every problem found
+// Thrown when an output cannot be written (disk full, no permission, a missing folder): not
+// bad input, and not worth a permanent failure record (a sweep redoes the run next time).
+// `path()` is the file.
+class IoError : public std::runtime_error {
+ public:
+  IoError(std::string path, const std::string& message)
+      : std::runtime_error(path + ": " + message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Size limits of a scenario (docs/FILES.md), checked before anything is allocated per slot:
+// a typo (slots 2e9) gets a clear error instead of an out-of-memory crash. A plan holds
+// 4 K N numbers, so K N <= 2e7 keeps it below 640 MB.
+constexpr int kMaxSlots = 1000000;           // N
+constexpr int kMaxDevices = 100000;          // K
+constexpr double kMaxDeviceSlots = 2e7;      // K * N
+// The smallest data size S_k: 1 bit. The evaluator's served rule has a relative tolerance of
+// 1e-6 on max(S_k, 1 bit); above 1 bit a device that received nothing is never served.
+constexpr double kMinDataBits = 1.0;
+
+// Checks every rule of docs/MODEL.md and docs/FILES.md on a scenario and returns every problem found
 // (empty = valid): finite numbers, slots >= 2, positive sizes, windows inside 1..N,
 // unique ids, reachable end point |q_F - q_I| <= V * slot_s * (N - 1), ...
 std::vector<InputProblem> validate(const Scenario& scenario);

@@ -269,28 +269,7 @@ ResultRow result_from_json_text(const std::string& text, const std::string& sour
 }
 
 void write_file_atomic(const std::string& path, const std::string& text, bool sync) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError({{tmp, std::string("cannot open file for writing: ") + std::strerror(errno)}});
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError({{tmp, std::string("error while writing: ") + std::strerror(err)}});
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (sync) ::fsync(fd);
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError({{path, std::string("cannot rename the temporary file: ") + std::strerror(err)}});
-  }
+  file_io::write_file_atomic(path, text, sync);
 }
 
 std::vector<ResultRow> scan_results(const std::string& dir, std::vector<std::string>* skipped) {

@@ -3,6 +3,7 @@
 // resumable from whatever a killed sweep left behind (docs/EXPERIMENTS.md).
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -80,6 +82,39 @@ std::string clock_text(double seconds) {
   std::snprintf(buffer, sizeof buffer, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
   return buffer;
 }
+
+// A worker's exit code when it could not write its files (sysexits.h EX_IOERR).
+constexpr int kWorkerIoError = 74;
+
+// DIR/sweep.lock, held (flock) for as long as a sweep runs in DIR, with the holder's PID in
+// it: a second sweep on the same folder is refused instead of computing every run twice.
+// The kernel drops the lock when the holder dies, so a stale file never blocks.
+class SweepLock {
+ public:
+  explicit SweepLock(const fs::path& dir) {
+    const fs::path path = dir / "sweep.lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw IoError(path.string(), std::string("cannot open the lock file: ") + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buffer[32] = {0};
+      const ssize_t n = ::pread(fd_, buffer, sizeof buffer - 1, 0);
+      std::string pid = n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : "?";
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      ::close(fd_);
+      throw InputError({{"dir", "another sweep (PID " + pid + ") is running in " + dir.string() + " (it holds " +
+                                    path.string() + "); wait for it to finish or stop it"}});
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
+      throw IoError(path.string(), std::string("cannot write the lock file: ") + std::strerror(errno));
+  }
+  ~SweepLock() { ::close(fd_); }
+  SweepLock(const SweepLock&) = delete;
+  SweepLock& operator=(const SweepLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 volatile sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
@@ -215,6 +250,11 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
       throw InputError({{"-o", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
                                    o.experiment_path + " in what decides the runs); use another directory"}});
   }
+  std::optional<SweepLock> lock;  // not for a dry run, which writes nothing
+  if (!o.dry_run) {
+    fs::create_directories(dir);
+    lock.emplace(dir);
+  }
   std::vector<std::string> skipped;
   std::vector<ResultRow> finished = scan_results(o.dir, &skipped);
   std::set<std::string> done;
@@ -222,6 +262,11 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
     std::vector<ResultRow> keep;
     for (auto& row : finished) {
       if (o.retry_failed && row.is_failure()) continue;  // its result.json goes when it reruns
+      // A certified run whose plan.json is gone is no longer certified: redo it.
+      if (row.certified && !fs::exists(dir / "runs" / row.run_id / "plan.json", ec)) {
+        log << tag << ": " << row.run_id << " is recorded as certified but its plan.json is missing; redone\n";
+        continue;
+      }
       done.insert(row.run_id);
       keep.push_back(std::move(row));
     }
@@ -320,6 +365,11 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
       int code = 0;
       try {
         (void)execute_run(e, run, run_dir.string());
+      } catch (const IoError& error) {
+        // A file could not be written (disk full...): no result, so the run is redone next
+        // time instead of being recorded as a permanent "error".
+        std::fprintf(stderr, "error: %s\n", error.what());
+        code = kWorkerIoError;
       } catch (const std::exception& error) {
         // Unexpected (e.g. the disk is full): still leave a row, with the reason.
         std::fprintf(stderr, "error: %s\n", error.what());
@@ -349,6 +399,13 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
     const fs::path result = run_dir / "result.json";
     ResultRow row;
     bool have = false;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerIoError) {
+      ++summary.io_errors;
+      ++summary.ran;
+      log << tag << ": " << w.run.id << ": could not write its files (see " << (run_dir / "worker.log").string()
+          << "); not recorded, redone next time\n";
+      return;
+    }
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(result, ec)) {
       try {
         row = result_from_json_text(json_io::read_text_file(result.string()), result.string());

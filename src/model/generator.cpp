@@ -22,9 +22,8 @@ namespace {
 using json_io::Json;
 using json_io::number_text;
 
-// Upper bounds that keep a typo (K=2000000) from allocating for minutes.
-constexpr long long kMaxDevices = 100000;
-constexpr long long kMaxSlots = 1000000;
+// Upper bounds that keep a typo (K=2000000) from allocating for minutes: the scenario's
+// own limits (scenario.hpp).
 
 // Everything a preset fixes and a --set may change. Units as in the keys (dBm, dB, Mbit).
 struct GeneratorParams {
@@ -184,7 +183,7 @@ std::string apply_override(GeneratorParams& params, const KeySpec& spec, const s
     case ValueKind::SlotCount:
     case ValueKind::SlotIndex: {
       const long long low = spec.kind == ValueKind::SlotCount ? 2 : 1;
-      const long long high = spec.kind == ValueKind::DeviceCount ? kMaxDevices : kMaxSlots;
+      const long long high = spec.kind == ValueKind::DeviceCount ? kMaxDevices : kMaxSlots;  // int -> long long
       const auto whole = parse_whole(value);
       if (!whole || *whole < low || *whole > high)
         return "expected a whole number in [" + std::to_string(low) + ", " + std::to_string(high) + "]" + got;
@@ -221,6 +220,9 @@ void check_ranges(const GeneratorParams& p, std::vector<InputProblem>& problems)
               std::to_string(p.start_max));
   require(p.end_max <= p.slots, "end_max",
           "must be <= N (" + std::to_string(p.slots) + "), got " + std::to_string(p.end_max));
+  require(static_cast<double>(p.devices) * p.slots <= kMaxDeviceSlots, "K",
+          "K * N must be <= " + number_text(kMaxDeviceSlots) + ", got " + std::to_string(p.devices) + " * " +
+              std::to_string(p.slots));
 }
 
 // The fixed mapping from engine output to ranges (see the file comment).

@@ -16,10 +16,12 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "model/file_io.hpp"
 #include "uavrelay/scenario.hpp"
 
 namespace uavrelay::json_io {
@@ -31,6 +33,12 @@ using Json = nlohmann::ordered_json;
 // Beyond this many problems a reader stops listing and says how many more there were
 // (a plan full of nulls would otherwise print thousands of lines).
 constexpr std::size_t kMaxListedProblems = 50;
+
+// Deepest nesting of arrays and objects a reader accepts. Our files nest 4 levels (a plan's
+// trajectory point inside its array inside the document); a verbatim-kept field such as
+// "generator" a few more. nlohmann copies and prints values recursively, so a document
+// nested 100,000 levels would overflow the stack: it is refused before it is built.
+constexpr std::size_t kMaxJsonDepth = 64;
 
 // Short human text for a number: up to 12 significant digits, no trailing zeros.
 inline std::string number_text(double value) {
@@ -129,6 +137,9 @@ class PathTracker : public nlohmann::json_sax<Json> {
   }
 
   std::size_t position() const { return position_; }
+  // Open arrays and objects, and the path of the value being read through the first `levels`.
+  std::size_t depth() const { return frames_.size(); }
+  std::string path(std::size_t levels) const { return current_path(levels); }
   const std::string& last_token() const { return last_token_; }
   const std::string& what() const { return what_; }
   bool is_overflow() const { return is_overflow_; }
@@ -151,9 +162,10 @@ class PathTracker : public nlohmann::json_sax<Json> {
       frames_.back().value_read = true;
     return true;
   }
-  std::string current_path() const {
+  std::string current_path(std::size_t levels = SIZE_MAX) const {
     std::string path;
-    for (const Frame& frame : frames_) {
+    for (std::size_t i = 0; i < frames_.size() && i < levels; ++i) {
+      const Frame& frame = frames_[i];
       if (frame.is_array)
         path = index_path(path, frame.index);
       else if (!frame.key.empty())
@@ -199,9 +211,72 @@ inline bool looks_like_non_finite(const std::string& text, std::size_t position)
 
 }  // namespace detail
 
+namespace detail {
+
+// Follows the parse like PathTracker (nlohmann's SAX parser keeps its own stack, it does not
+// recurse) and stops at the first array or object deeper than kMaxJsonDepth, noting where.
+class DepthGuard : public PathTracker {
+ public:
+  bool start_object(std::size_t size) override { return PathTracker::start_object(size) && shallow_enough(); }
+  bool start_array(std::size_t size) override { return PathTracker::start_array(size) && shallow_enough(); }
+
+  bool too_deep() const { return too_deep_; }
+  // The field holding the too-deep value, to at most three levels ("" = the document).
+  const std::string& field() const { return field_; }
+
+ private:
+  bool shallow_enough() {
+    if (depth() <= kMaxJsonDepth) return true;
+    too_deep_ = true;
+    field_ = path(3);
+    return false;
+  }
+  bool too_deep_ = false;
+  std::string field_;
+};
+
+// Deepest bracket nesting of `text`, counted outside strings: a cheap scan that decides
+// whether the (slower) DepthGuard pass is needed.
+inline std::size_t bracket_depth(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace detail
+
+// Throws InputError naming the top-level field when `text` nests arrays and objects deeper
+// than kMaxJsonDepth.
+inline void check_json_depth(const std::string& text, const std::string& source) {
+  if (detail::bracket_depth(text) <= kMaxJsonDepth) return;
+  detail::DepthGuard guard;
+  Json::sax_parse(text, &guard);
+  if (!guard.too_deep()) return;  // the scan was fooled by invalid text: the parser reports it
+  throw InputError({{guard.field(), "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                        " levels of arrays and objects" +
+                                        (source.empty() ? std::string() : " in " + source) +
+                                        " (the most a uavrelay file may nest)"}});
+}
+
 // Parses `text` as JSON. On failure throws InputError with the field path where it failed,
 // line and column, and `source` (a file name, or empty for in-memory text) in the message.
 inline Json parse_json_text(const std::string& text, const std::string& source) {
+  check_json_depth(text, source);
   Json root = Json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!root.is_discarded()) return root;
 
@@ -227,21 +302,10 @@ inline Json parse_json_text(const std::string& text, const std::string& source) 
   throw InputError({{tracker.error_path(), "not valid JSON" + where + ": " + reason}});
 }
 
-inline std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({{path, std::string("cannot open file for reading: ") + std::strerror(errno)}});
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError({{path, "error while reading the file"}});
-  return buffer.str();
-}
+inline std::string read_text_file(const std::string& path) { return file_io::read_text_file(path); }
 
 inline void write_text_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError({{path, std::string("cannot open file for writing: ") + std::strerror(errno)}});
-  out << text;
-  out.close();
-  if (!out) throw InputError({{path, "error while writing the file"}});
+  file_io::write_file_atomic(path, text);
 }
 
 // Typed access to the fields of a parsed document. Every accessor records a problem (and
@@ -250,15 +314,28 @@ class FieldReader {
  public:
   void add(const std::string& path, const std::string& message) {
     ++count_;
+    paths_.insert(path);
     if (problems_.size() < kMaxListedProblems) problems_.push_back({path, message});
+  }
+  // Adds `problem` unless a problem about the same field is already recorded (a knock-on of
+  // a field that could not be read, e.g. validate()'s "start_slot: must be >= 1" for a device
+  // that was not an object).
+  void add_unless_covered(const InputProblem& problem) {
+    if (!covers(problem.path)) add(problem.path, problem.message);
   }
   bool has_problems() const { return count_ > 0; }
   const std::vector<InputProblem>& problems() const { return problems_; }
-  // True if some recorded problem is about the same field as `path`: at it, around it (its
-  // parent object failed) or inside it (one coordinate of a position failed).
+  // True if some recorded problem (listed or not) is about the same field as `path`: at it,
+  // around it (its parent object failed) or inside it (one coordinate of a position failed).
   bool covers(const std::string& path) const {
-    for (const auto& problem : problems_)
-      if (path_within(path, problem.path) || path_within(problem.path, path)) return true;
+    // Around it or at it: some prefix of `path` ending at a field boundary was recorded.
+    for (std::size_t end = 1; end <= path.size(); ++end) {
+      if (end < path.size() && path[end] != '.' && path[end] != '[') continue;
+      if (paths_.count(path.substr(0, end))) return true;
+    }
+    // Inside it: the recorded paths that sort just after `path` start with it.
+    for (auto it = paths_.lower_bound(path); it != paths_.end() && it->compare(0, path.size(), path) == 0; ++it)
+      if (path_within(*it, path)) return true;
     return false;
   }
   // Every problem listed (with a count of those left out), ready to throw.
@@ -378,6 +455,7 @@ class FieldReader {
 
  private:
   std::vector<InputProblem> problems_;
+  std::set<std::string> paths_;  // of every problem, listed or not
   std::size_t count_ = 0;
 };
 

@@ -66,8 +66,11 @@ bool check_power(Checker& check, const std::string& path, double watt) {
 std::vector<InputProblem> validate(const Scenario& s) {
   Checker check;
 
-  const bool slots_ok = s.slots >= 2;
-  if (!slots_ok) check.add("slots", "must be >= 2, got " + std::to_string(s.slots));
+  const bool slots_ok = s.slots >= 2 && s.slots <= kMaxSlots;
+  if (s.slots < 2) check.add("slots", "must be >= 2, got " + std::to_string(s.slots));
+  if (s.slots > kMaxSlots)
+    check.add("slots", "must be <= " + std::to_string(kMaxSlots) + " (the most uavrelay plans for), got " +
+                           std::to_string(s.slots));
   const bool slot_s_ok = check.positive("slot_s", s.slot_s);
   check.finite_position("gateway_m", s.gateway_m);
 
@@ -99,6 +102,12 @@ std::vector<InputProblem> validate(const Scenario& s) {
   }
 
   if (s.devices.empty()) check.add("devices", "must list at least 1 device, got none");
+  if (s.num_devices() > kMaxDevices)
+    check.add("devices", "must list at most " + std::to_string(kMaxDevices) + " devices, got " +
+                             std::to_string(s.num_devices()));
+  else if (slots_ok && static_cast<double>(s.num_devices()) * s.slots > kMaxDeviceSlots)
+    check.add("devices", "devices * slots must be <= " + number_text(kMaxDeviceSlots) + " (a plan holds 4 numbers per device and slot), got " +
+                             std::to_string(s.num_devices()) + " * " + std::to_string(s.slots));
   std::map<std::string, std::size_t> first_index_of_id;
   for (std::size_t k = 0; k < s.devices.size(); ++k) {
     const Device& d = s.devices[k];
@@ -112,7 +121,9 @@ std::vector<InputProblem> validate(const Scenario& s) {
                                     std::to_string(it->second) + "])");
     }
     check.finite_position(path + ".position_m", d.position_m);
-    check.positive(path + ".data_mbit", d.data_bits, d.data_bits / 1e6);
+    if (check.positive(path + ".data_mbit", d.data_bits, d.data_bits / 1e6) && d.data_bits < kMinDataBits)
+      check.add(path + ".data_mbit", "must be >= " + number_text(kMinDataBits / 1e6) + " (1 bit), got " +
+                                         number_text(d.data_bits / 1e6));
     check_power(check, path + ".power_dbm", d.power_w);
 
     // Window 1 <= s_k <= e_k <= N; each bound is reported once, against what it violates.

@@ -130,18 +130,21 @@ Scenario scenario_from_document(const Json& root) {
   read_channel(reader, root, s);
 
   const Json* devices = reader.member(root, "", "devices", true);
-  if (devices && reader.expect_array(*devices, "devices"))
-    for (std::size_t k = 0; k < devices->size(); ++k)
-      s.devices.push_back(read_device(reader, (*devices)[k], index_path("devices", k)));
+  if (devices && reader.expect_array(*devices, "devices")) {
+    if (devices->size() > static_cast<std::size_t>(kMaxDevices))
+      reader.add("devices", "must list at most " + std::to_string(kMaxDevices) + " devices, got " +
+                                std::to_string(devices->size()) + " (none read)");
+    else
+      for (std::size_t k = 0; k < devices->size(); ++k)
+        s.devices.push_back(read_device(reader, (*devices)[k], index_path("devices", k)));
+  }
 
   for (const auto& item : root.items())
     if (!known_top_level_keys().count(item.key())) s.extra_json[item.key()] = item.value().dump();
 
   // The model's rules, minus what the reader already reported for the same field.
-  std::vector<InputProblem> problems = reader.listed_problems();
-  for (auto& problem : validate(s))
-    if (!reader.covers(problem.path)) problems.push_back(std::move(problem));
-  if (!problems.empty()) throw InputError(std::move(problems));
+  for (const auto& problem : validate(s)) reader.add_unless_covered(problem);
+  if (reader.has_problems()) throw InputError(reader.listed_problems());
   return s;
 }
 

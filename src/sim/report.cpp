@@ -13,10 +13,15 @@ namespace {
 
 double rician_k_db(double rician_k) { return rician_k > 0 ? linear_to_db(rician_k) : -INFINITY; }
 
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
+// printf into a string of the length it needs: a long id or a huge number is never cut.
+template <typename... Args>
+std::string format(const char* pattern, Args... args) {
+  const int length = std::snprintf(nullptr, 0, pattern, args...);
+  if (length <= 0) return "";
+  std::string text(static_cast<std::size_t>(length) + 1, '\0');
+  std::snprintf(text.data(), text.size(), pattern, args...);
+  text.resize(static_cast<std::size_t>(length));
+  return text;
 }
 
 }  // namespace
@@ -66,17 +71,12 @@ std::string simulation_report(const SimulationResult& result) {
       << (result.rician_k > 0 ? format("%.2f dB", rician_k_db(result.rician_k)) : std::string("0 (Rayleigh)"))
       << ", loop fading " << to_string(result.loop_fading) << "\n";
   out << "Bits are raw sums over the windows (not capped at S), Mbit; p05 = 5th percentile.\n\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-10s %8s %4s | %9s %9s %9s | %9s %9s %9s | %8s\n", "device", "S", "plan",
-                "UL plan", "UL mean", "UL p05", "DL plan", "DL mean", "DL p05", "P(deliv)");
-  out << line;
-  for (const auto& d : result.devices) {
-    std::snprintf(line, sizeof line, "%-10s %8.3f %4s | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f | %8.4f\n",
-                  d.id.c_str(), d.data_mbit, d.planned_served ? "yes" : "no", d.planned_uplink_mbit,
-                  d.mean_uplink_mbit, d.p05_uplink_mbit, d.planned_downlink_mbit, d.mean_downlink_mbit,
-                  d.p05_downlink_mbit, d.delivery_probability);
-    out << line;
-  }
+  out << format("%-10s %8s %4s | %9s %9s %9s | %9s %9s %9s | %8s\n", "device", "S", "plan", "UL plan", "UL mean",
+                "UL p05", "DL plan", "DL mean", "DL p05", "P(deliv)");
+  for (const auto& d : result.devices)
+    out << format("%-10s %8.3f %4s | %9.3f %9.3f %9.3f | %9.3f %9.3f %9.3f | %8.4f\n", d.id.c_str(), d.data_mbit,
+                  d.planned_served ? "yes" : "no", d.planned_uplink_mbit, d.mean_uplink_mbit, d.p05_uplink_mbit,
+                  d.planned_downlink_mbit, d.mean_downlink_mbit, d.p05_downlink_mbit, d.delivery_probability);
   out << "\nServed: planned " << result.planned_served << ", mean under fading "
       << format("%.4f", result.mean_served) << "\n";
   out << "Distribution of the number served (m: probability):";
