@@ -145,3 +145,12 @@ expect 4 'could not write their files' bash -c 'trap \"\" XFSZ; ulimit -f 1; exe
 [ \"$(ls \"$w\"/s/runs/*/result.json | wc -l)\" -eq 1 ] || { echo 'FAIL: the failed run left a result'; exit 1; }
 expect 0 '1 already done, 1 to do' \"$exe\" sweep \"$experiment\" -o \"$w/s\" --limit 2
 ")
+
+# Defect 10: a failed subproblem whose certified point serves nobody (every device 1e15 m
+# away: even the straight-line floor serves none) exits 3 and writes no plan.
+uavrelay_hostile_test(solver_failure_exit "${_hostile_prelude}
+awk '{ if (after) { sub(/[-0-9.]+,/, \"1e15,\"); after = 0 } if (index($0, \"position_m\")) after = 1; print }' \"$tiny\" > \"$w/far.json\"
+grep -c 1e15 \"$w/far.json\"
+expect 3 'solver failed \\(subproblem-failed\\).*serves no device' \"$exe\" solve \"$w/far.json\" -q -o \"$w/far.plan.json\"
+[ ! -e \"$w/far.plan.json\" ] || { echo 'FAIL: a plan was written'; exit 1; }
+")

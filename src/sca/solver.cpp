@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "sca/floor.hpp"
 #include "sca/formulation.hpp"
 #include "sca/ipopt_adapter.hpp"
 #include "uavrelay/channel.hpp"
@@ -649,6 +650,22 @@ std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active)
   return set;
 }
 
+// The guarantee of floor.hpp: a certified SCA plan that serves fewer than the straight-line
+// equal-share plan is replaced by it (the message says so); so is a failed certification.
+void keep_above_floor(const Scenario& scenario, const Settings& settings, Certified& served,
+                      std::ostringstream& notes) {
+  FloorPlan floor = straight_line_floor(scenario, settings.duplex);
+  if (!floor.ok || (served.ok && floor.evaluation.served <= served.evaluation.served)) return;
+  notes << "the " << to_string(settings.method) << " plan "
+        << (served.ok ? "served " + std::to_string(served.evaluation.served) : std::string("was not certified"))
+        << ", fewer than the straight-line equal-share floor: returned the floor (" << floor.evaluation.served
+        << " served); ";
+  served.ok = true;
+  served.plan = std::move(floor.plan);
+  served.plan.method = to_string(settings.method);
+  served.evaluation = std::move(floor.evaluation);
+}
+
 void finish(SolveResult& result, Engine& engine, double seconds) {
   while (result.message.size() >= 2 && result.message.compare(result.message.size() - 2, 2, "; ") == 0)
     result.message.resize(result.message.size() - 2);
@@ -701,6 +718,7 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     phase = max_served_loop(engine);
     engine.set_deadline_fraction(then_throughput ? 0.6 : 1.0);
     served = certify(engine, phase.point, false, notes);
+    keep_above_floor(scenario, settings, served, notes);
     if (!served.ok) {
       result.status = SolveStatus::CertificationFailed;
       result.message = served.message + "; " + notes.str();
