@@ -27,8 +27,10 @@ struct SolveOptions {
   double time_limit_s = 0;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool list_settings = false;
 };
 
+// Every setting (the settings table) is recorded, so that the plan says how it was made.
 std::string provenance(const Settings& settings, const SolveResult& result) {
   nlohmann::ordered_json p;
   p["tool"] = "uavrelay solve";
@@ -37,21 +39,7 @@ std::string provenance(const Settings& settings, const SolveResult& result) {
   p["sca_iterations"] = result.sca_iterations;
   p["ipopt_iterations"] = result.ipopt_iterations;
   p["min_served"] = result.min_served;
-  nlohmann::ordered_json s;
-  s["duplex"] = to_string(settings.duplex);
-  s["objective"] = to_string(settings.objective);
-  s["method"] = to_string(settings.method);
-  s["max_iterations"] = settings.max_iterations;
-  s["relaxation_iterations"] = settings.relaxation_iterations;
-  s["penalty_initial"] = settings.penalty_initial;
-  s["penalty_growth"] = settings.penalty_growth;
-  s["penalty_max"] = settings.penalty_max;
-  s["served_margin"] = settings.served_margin;
-  s["balanced_product_split"] = settings.balanced_product_split;
-  s["running_sum_cache"] = settings.running_sum_cache;
-  s["warm_start"] = settings.warm_start;
-  s["time_limit_s"] = settings.time_limit_s;
-  p["settings"] = s;
+  p["settings"] = nlohmann::ordered_json::parse(settings_to_json_text(settings));
   return p.dump();
 }
 
@@ -74,6 +62,11 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
 }
 
 int run_solve(const SolveOptions& o) {
+  if (o.list_settings) {
+    std::cout << settings_list_text();
+    return kExitOk;
+  }
+  if (o.scenario_path.empty()) throw InputError({{"scenario", std::string("required: the scenario file to plan for")}});
   const Scenario scenario = read_scenario(o.scenario_path);
   Settings settings;
   settings.duplex = duplex_from_string(o.duplex);
@@ -87,12 +80,7 @@ int run_solve(const SolveOptions& o) {
     if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
     apply_setting(settings, kv.substr(0, eq), kv.substr(eq + 1));
   }
-  const auto bad = settings.validate();
-  if (!bad.empty()) {
-    std::vector<InputProblem> problems;
-    for (const auto& b : bad) problems.push_back({"settings", b});
-    throw InputError(problems);
-  }
+  require_valid(settings);  // before reading a start plan or solving
   // Checked before solving: a long solve must not end by destroying its own input.
   std::string out = o.output_path;
   if (out.empty()) out = std::filesystem::path(o.scenario_path).stem().string() + ".plan.json";
@@ -145,7 +133,7 @@ int run_solve(const SolveOptions& o) {
 void register_solve(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<SolveOptions>();
   auto* sub = app.add_subcommand("solve", "plan a mission: trajectory, bandwidth and power of every link");
-  sub->add_option("scenario", opts->scenario_path, "scenario JSON file")->required();
+  sub->add_option("scenario", opts->scenario_path, "scenario JSON file (required unless --list-settings)");
   sub->add_option("--duplex", opts->duplex, "fd or hd (default fd)");
   sub->add_option("--objective", opts->objective, "max-served (default) or max-throughput");
   sub->add_option("--method", opts->method, "sca (default), fixed-trajectory (BFD1/BHD1), fixed-resources (BFD2/BHD2)");
@@ -155,7 +143,8 @@ void register_solve(CLI::App& app, int& exit_code) {
   sub->add_option("-o,--output", opts->output_path, "plan file (default <scenario stem>.plan.json)");
   sub->add_option("--log", opts->log_path, "write the per-iteration history as CSV");
   sub->add_option("--time-limit", opts->time_limit_s, "wall-clock limit in seconds (0 = none)");
-  sub->add_option("--set", opts->sets, "setting=value (see docs/ALGORITHM.md for every setting)");
+  sub->add_option("--set", opts->sets, "setting=value (repeatable; see --list-settings)");
+  sub->add_flag("--list-settings", opts->list_settings, "list every setting: name, type, default, range, meaning");
   sub->add_flag("-q,--quiet", opts->quiet, "no progress lines");
   sub->callback([opts, &exit_code] { exit_code = run_guarded([&] { return run_solve(*opts); }); });
 }

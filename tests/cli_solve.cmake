@@ -70,3 +70,16 @@ uavrelay_solve_bad_test(setting_not_key_value [=[--set: expected setting=value]=
 uavrelay_solve_bad_test(unknown_duplex [=[duplex: must be "fd" or "hd", got "xd"]=] ${_solve_tiny} --duplex xd)
 uavrelay_solve_bad_test(unknown_method [=[method: must be .*got "nope"]=] ${_solve_tiny} --method nope)
 uavrelay_solve_bad_test(unknown_objective [=[objective: must be .*got "nope"]=] ${_solve_tiny} --objective nope)
+
+# The settings table (issue 12): --list-settings prints every setting with its default, and a
+# written plan records every setting (ipopt_options included) in its provenance.
+add_test(NAME cli_solve_list_settings
+         COMMAND ${_solve_expect} 0 [=[ipopt_options +string +"" +name=value]=] -- ${UAVRELAY_CLI_EXE} solve --list-settings)
+add_test(NAME cli_solve_provenance_records_every_setting
+         COMMAND sh -c [=[
+exe=$0; scenario=$1; plan=$2
+"$exe" solve "$scenario" -q -o "$plan" --set ipopt_options=mu_init=0.1 --set warm_start=true > /dev/null || exit 1
+for key in '"ipopt_options": "mu_init=0.1"' '"warm_start": true' '"ipopt_max_hessian_perturbation": 0.01' '"certify_add_attempts": 3'; do
+  grep -q "$key" "$plan" || { echo "provenance lacks $key"; grep -A40 provenance "$plan"; exit 1; }
+done
+]=] ${UAVRELAY_CLI_EXE} ${_solve_tiny} ${CMAKE_CURRENT_BINARY_DIR}/cli_solve_provenance.plan.json)

@@ -216,7 +216,15 @@ TEST(MaxServed, BadSettingsAreRejectedWithTheFieldName) {
   EXPECT_NE(bad[1].find("penalty_growth"), std::string::npos);
   Scenario sc = default_scenario(30);
   sc.devices = {make_device("a", {450, 150}, 5, 2, 10)};
-  EXPECT_EQ(solve(sc, s).status, SolveStatus::InvalidSettings);
+  // One error channel (solve.hpp): bad settings throw InputError naming the field.
+  try {
+    (void)solve(sc, s);
+    ADD_FAILURE() << "solve accepted bad settings";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 2u);
+    EXPECT_EQ(e.problems()[0].path, "max_iterations");
+    EXPECT_EQ(e.problems()[1].path, "penalty_growth");
+  }
   EXPECT_THROW(apply_setting(s, "no_such_setting", "1"), InputError);
   EXPECT_THROW(apply_setting(s, "max_iterations", "ten"), InputError);
   apply_setting(s, "max_iterations", "12");

@@ -99,16 +99,36 @@ struct Settings {
   // (measured: K 20 first subproblems 67-249 -> 31-45 Ipopt iterations, docs/ALGORITHM.md).
   // Above the cap Ipopt takes its emergency step instead. 1e20 = Ipopt's default.
   double ipopt_max_hessian_perturbation = 1e-2;
+  // Extra Ipopt options, "name=value,name=value" (a whole number is set as an integer, another
+  // number as a real, anything else as a string), for experiments. Recorded in provenance
+  // like every setting. An option Ipopt does not know fails every subproblem, with the reason.
+  std::string ipopt_options;
 
   // Every problem found, as "field: message" (empty = valid).
   std::vector<std::string> validate() const;
 };
 
+// The settings table (src/sca/settings_table.cpp, one row per field, as HiGHS's option
+// records) drives apply_setting, Settings::validate, settings_to_json_text and the list.
+struct SettingInfo {
+  std::string name;          // the field's name, as --set and experiment files spell it
+  std::string type;          // "bool", "int", "real", "choice" or "string"
+  std::string default_text;  // the default, as apply_setting reads it
+  std::string range;         // "[1, inf)", "monotone | adaptive", ...
+  std::string description;
+};
+// Every setting, in table order.
+std::vector<SettingInfo> settings_table();
+// The table as aligned text (name, type, default, range, description), one line per setting.
+std::string settings_list_text();
 // Sets one field by name from text, as `--set name=value` does; throws InputError naming the
 // key on an unknown key or a bad value.
 void apply_setting(Settings& settings, const std::string& key, const std::string& value);
-// Every key apply_setting accepts.
-std::vector<std::string> setting_keys();
+// Throws InputError with every problem of settings.validate(), each named by its field.
+void require_valid(const Settings& settings);
+// Every field as one JSON object {name: value} in table order (numbers, booleans, strings),
+// for the provenance of a plan.
+std::string settings_to_json_text(const Settings& settings);
 
 enum class SolveStatus {
   Converged,           // the outer loop met its convergence test; the plan is certified
@@ -117,7 +137,6 @@ enum class SolveStatus {
   SubproblemFailed,    // Ipopt failed on a subproblem; the certified plan of the last good point
   NoFeasibleStart,     // no start point could be built (e.g. no device can ever be served)
   TooFewServed,        // max-throughput: fewer than min_served devices could be served
-  InvalidSettings,     // Settings::validate() failed
   CertificationFailed, // no plan passed the evaluator (a bug: please report)
 };
 const char* to_string(SolveStatus status);
@@ -158,6 +177,12 @@ using ProgressCallback = std::function<void(const IterationRecord&)>;
 
 // Plans a mission. `start` (optional) is a plan to start max-throughput from instead of
 // solving max-served first.
+//
+// One error channel: bad input of any kind (a scenario that fails validate(), settings that
+// fail Settings::validate(), a start plan of the wrong shape or that the evaluator rejects)
+// throws InputError, every problem named by its field ("max_iterations", "start",
+// "devices[3].data_mbit"). Everything else comes back as a SolveStatus with a message; only
+// has_certified_plan() statuses carry a plan.
 SolveResult solve(const Scenario& scenario, const Settings& settings,
                   const ProgressCallback& progress = {}, const Plan* start = nullptr);
 

@@ -61,12 +61,7 @@ std::string run_provenance(const Experiment& e, const RunSpec& run, const Settin
   p["sca_iterations"] = r.sca_iterations;
   p["ipopt_iterations"] = r.ipopt_iterations;
   p["min_served"] = r.min_served;
-  Json settings;
-  settings["duplex"] = to_string(s.duplex);
-  settings["objective"] = to_string(s.objective);
-  settings["method"] = to_string(s.method);
-  settings["min_served"] = s.min_served;
-  settings["time_limit_s"] = s.time_limit_s;
+  Json settings = Json::parse(settings_to_json_text(s));  // every field of the settings table
   Json sets = Json::object();
   for (const auto& [k, v] : e.solver_set) sets[k] = v;
   for (const auto& [k, v] : e.curves.at(run.curve_index).solver_set) sets[k] = v;

@@ -321,9 +321,9 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
       opt.SetNumericValue("warm_start_mult_bound_push", 1e-6);
       opt.SetNumericValue("mu_init", 1e-4);
     }
-    // UAVRELAY_IPOPT_OPTIONS="name=value,name=value": extra Ipopt options, for experiments.
-    if (const char* extra = std::getenv("UAVRELAY_IPOPT_OPTIONS")) {
-      std::string all = extra;
+    // Settings::ipopt_options "name=value,name=value": extra Ipopt options, for experiments.
+    if (!options.extra_options.empty()) {
+      const std::string& all = options.extra_options;
       std::size_t pos = 0;
       while (pos < all.size()) {
         std::size_t comma = all.find(',', pos);
@@ -333,12 +333,19 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
         const std::size_t eq = item.find('=');
         if (eq == std::string::npos) continue;
         const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+        bool accepted = false;
         if (const auto whole = detail::parse_whole(value)) {
-          opt.SetIntegerValue(name, static_cast<int>(*whole));
+          // "tol=1" is a whole number for a real option.
+          accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
+                     opt.SetNumericValue(name, static_cast<double>(*whole));
         } else if (const auto real = detail::parse_real(value)) {
-          opt.SetNumericValue(name, *real);
+          accepted = opt.SetNumericValue(name, *real);
         } else {
-          opt.SetStringValue(name, value);
+          accepted = opt.SetStringValue(name, value);
+        }
+        if (!accepted) {
+          failed.status = "ipopt_options: Ipopt rejected \"" + item + "\"";
+          return failed;
         }
       }
     }

@@ -19,6 +19,7 @@ struct IpoptOptions {
   double bound_push = 1e-4;  // bound_push and bound_frac
   double max_hessian_perturbation = 1e-2;  // cap on Ipopt's inertia correction delta_w
   bool convexified_hessian = true;  // drop Hessian terms of rows whose multiplier has the wrong sign
+  std::string extra_options;  // Settings::ipopt_options, "name=value,..."
 };
 
 // A primal-dual point to start from (warm start); sizes must match the subproblem.

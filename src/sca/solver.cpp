@@ -226,6 +226,7 @@ class Engine {
     options.mu_strategy = settings_.ipopt_mu_strategy;
     options.bound_push = settings_.ipopt_bound_push;
     options.max_hessian_perturbation = settings_.ipopt_max_hessian_perturbation;
+    options.extra_options = settings_.ipopt_options;
     options.convexified_hessian = settings_.convexified_hessian;
     // Each attempt gets what is left of the phase's deadline.
     auto solve_within_deadline = [&](IpoptOptions attempt_options, const PrimalDual* start) {
@@ -685,12 +686,7 @@ void finish(SolveResult& result, Engine& engine, double seconds) {
 SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
                   const Plan* start) {
   SolveResult result;
-  const std::vector<std::string> bad = settings.validate();
-  if (!bad.empty()) {
-    result.status = SolveStatus::InvalidSettings;
-    for (const auto& b : bad) result.message += (result.message.empty() ? "" : "; ") + b;
-    return result;
-  }
+  require_valid(settings);  // bad input of any kind: InputError (solve.hpp)
   require_valid(scenario);
   Engine engine(scenario, settings, progress);
   std::ostringstream notes;
