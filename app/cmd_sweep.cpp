@@ -49,7 +49,7 @@ int run_sweep_command(const SweepCliOptions& c) {
     o.limit = static_cast<std::size_t>(c.limit);
   }
   if (!(c.progress_s >= 0)) throw InputError({{"--progress-every", std::string("must be >= 0 seconds")}});
-  if (!c.shard.empty()) std::tie(o.shard_index, o.shard_count) = parse_shard(c.shard);
+  o.shard = c.shard;
   o.retry_failed = c.retry_failed;
   o.dry_run = c.dry_run;
   o.progress_interval_s = c.progress_s;
@@ -143,7 +143,10 @@ void register_sweep(CLI::App& app, int& exit_code) {
   sub->add_flag("--retry-failed", opts->retry_failed, "redo runs whose worker crashed, was killed for time, or hit an error");
   sub->add_flag("--dry-run", opts->dry_run, "check the experiment and count the runs; run nothing");
   sub->add_option("--progress-every", opts->progress_s, "seconds between progress lines (default: one per finished run)");
-  sub->callback([opts, &exit_code] { exit_code = run_guarded([&] { return run_sweep_command(*opts); }); });
+  sub->callback([opts, &exit_code] {
+    exit_code = run_guarded([&] { return run_sweep_command(*opts); },
+                            {{"shard", "--shard"}, {"seeds", "--seeds"}, {"jobs", "--jobs"}, {"dir", "-o"}});
+  });
 
   // ---- merge ----
   auto merge = std::make_shared<MergeOptions>();
@@ -158,7 +161,7 @@ void register_sweep(CLI::App& app, int& exit_code) {
       o.copy_runs = !*no_runs;
       merge_sweeps(o, std::cerr);
       return kExitOk;
-    });
+    }, {{"output", "-o"}, {"inputs", "dirs"}});
   });
 
   // ---- plot ----

@@ -17,11 +17,27 @@ void refuse_output_onto_input(const std::string& flag, const std::string& output
   }
 }
 
-int run_guarded(const std::function<int()>& body) {
+namespace {
+
+// The problem's path with a library key replaced by its flag ("shard" -> "--shard").
+std::string flag_path(const std::string& path, const FlagNames& flags) {
+  for (const auto& [key, flag] : flags)
+    if (path.compare(0, key.size(), key) == 0 &&
+        (path.size() == key.size() || path[key.size()] == '.' || path[key.size()] == '['))
+      return flag + path.substr(key.size());
+  return path;
+}
+
+}  // namespace
+
+int run_guarded(const std::function<int()>& body, const FlagNames& flags) {
   try {
     return body();
   } catch (const InputError& e) {
-    for (const auto& p : e.problems()) std::cerr << "error: " << p.to_string() << "\n";
+    for (auto p : e.problems()) {
+      p.path = flag_path(p.path, flags);
+      std::cerr << "error: " << p.to_string() << "\n";
+    }
     if (e.problems().empty()) std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const IoError& e) {

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace fs = std::filesystem;
@@ -298,6 +299,27 @@ TEST(Experiment, ShardsPartitionTheRuns) {
   }
   EXPECT_EQ(parse_shard("3/10"), (std::pair<int, int>{3, 10}));
   for (const char* bad : {"0/2", "3/2", "1/0", "a/b", "1", "1/2/3", "-1/2", ""}) EXPECT_THROW(parse_shard(bad), InputError) << bad;
+}
+
+// The library names fields, never flags (issue 12): the CLI maps "shard" to --shard.
+TEST(Experiment, ErrorsNameFieldsNotFlags) {
+  try {
+    parse_shard("3/2");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problems().at(0).path, "shard");
+  }
+  SweepOptions o;
+  o.experiment_path = kTiny;
+  o.dir = ::testing::TempDir() + "uavrelay-flags-sweep";
+  o.jobs = 0;
+  try {
+    std::ostringstream log;
+    run_sweep(o, log);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problems().at(0).path, "jobs");
+  }
 }
 
 TEST(Experiment, CsvAndJsonRoundTrip) {

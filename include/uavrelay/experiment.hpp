@@ -52,6 +52,10 @@ struct Experiment {
   std::string source_text;   // the file's text, as read
 };
 
+// Errors name fields, never command-line flags: an experiment field ("curves[1].set.end_min"),
+// or a SweepOptions / MergeOptions member ("shard", "jobs", "seeds", "dir", "output",
+// "inputs") that the command line maps to its flag.
+//
 // Parses an experiment file. Throws InputError with every problem, each naming its field
 // ("curves[1].set.end_min: expected a number or a string, got an array of 2").
 Experiment experiment_from_json_text(const std::string& text, const std::string& source = "");
@@ -75,18 +79,9 @@ struct RunSpec {
 
 // "FD", "BFD1", "BFD2", "HD", "BHD1", "BHD2" (paper names); other methods "<method>-<duplex>".
 std::string method_label(Method method, Duplex duplex);
-// Keeps [A-Za-z0-9.+=-], replaces every other character by '-'.
-std::string sanitize_id_part(const std::string& text);
-// The run id of one (x, curve, method, duplex, seed); parts with an empty x or curve are left out.
-std::string make_run_id(const std::string& x, const std::string& curve, Method method, Duplex duplex,
-                        std::uint64_t seed);
 
 // Every run, in the order x, curve, method, duplex, seed (the last varies fastest).
 std::vector<RunSpec> enumerate_runs(const Experiment& experiment);
-// Shard `index` of `count` (1-based): runs whose index % count == index - 1.
-std::vector<RunSpec> select_shard(const std::vector<RunSpec>& runs, int index, int count);
-// Parses "I/N" (1 <= I <= N); throws InputError naming --shard.
-std::pair<int, int> parse_shard(const std::string& text);
 
 // The generator request and solver settings of one run.
 GeneratorRequest run_generator_request(const Experiment& experiment, const RunSpec& run);
@@ -132,12 +127,6 @@ std::vector<ResultRow> scan_results(const std::string& dir, std::vector<std::str
 // Sorts rows in the experiment's run order (rows of unknown ids last, by id).
 void sort_results(const Experiment& experiment, std::vector<ResultRow>& rows);
 
-// ---- Files ----
-
-// Writes `text` to `path` through a temporary file in the same directory and a rename, so that
-// a reader (or a restart after a kill) sees the old file or the whole new one, never half.
-void write_file_atomic(const std::string& path, const std::string& text, bool sync = false);
-
 // ---- Running ----
 
 // Runs one run in this process: generate, write run_dir/scenario.json, solve, write
@@ -151,7 +140,7 @@ struct SweepOptions {
   std::optional<int> seeds;    // --seeds N: seeds 1..N instead of the file's
   int jobs = 1;                // worker processes
   std::optional<std::size_t> limit;  // only the first N runs (of this shard)
-  int shard_index = 1, shard_count = 1;
+  std::string shard;           // "I/N": only shard I of N (runs whose index % N == I - 1); "" = all
   bool retry_failed = false;   // redo runs whose status is crashed / killed-timeout / error
   bool dry_run = false;        // check and count, run nothing
   double progress_interval_s = 0;  // 0: a progress line after every run

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "model/json_io.hpp"
+#include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
@@ -425,7 +426,7 @@ std::vector<RunSpec> enumerate_runs(const Experiment& e) {
 
 std::vector<RunSpec> select_shard(const std::vector<RunSpec>& runs, int index, int count) {
   if (count < 1 || index < 1 || index > count)
-    throw InputError({{"--shard", "expected I/N with 1 <= I <= N, got " + std::to_string(index) + "/" + std::to_string(count)}});
+    throw InputError({{"shard", "expected I/N with 1 <= I <= N, got " + std::to_string(index) + "/" + std::to_string(count)}});
   std::vector<RunSpec> out;
   for (const auto& run : runs)
     if (run.index % static_cast<std::size_t>(count) == static_cast<std::size_t>(index - 1)) out.push_back(run);
@@ -443,7 +444,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
   int i = 0, n = 0;
   if (slash == std::string::npos || !whole(text.substr(0, slash), i) || !whole(text.substr(slash + 1), n) || n < 1 ||
       i < 1 || i > n)
-    throw InputError({{"--shard", "expected I/N with 1 <= I <= N (e.g. 3/10), got \"" + text + "\""}});
+    throw InputError({{"shard", "expected I/N with 1 <= I <= N (e.g. 3/10), got \"" + text + "\""}});
   return {i, n};
 }
 
@@ -506,8 +507,6 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
   for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
     for (Method m : e.methods)
       for (Duplex d : e.duplexes) {
-        RunSpec run;
-        run.curve_index = ci, run.method = m, run.duplex = d;
         Settings s;
         // Say which field: apply them one group at a time.
         try {

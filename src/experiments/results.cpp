@@ -15,6 +15,7 @@
 
 #include "model/json_io.hpp"
 #include "model/text_number.hpp"
+#include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
@@ -268,10 +269,6 @@ ResultRow result_from_json_text(const std::string& text, const std::string& sour
   return row;
 }
 
-void write_file_atomic(const std::string& path, const std::string& text, bool sync) {
-  file_io::write_file_atomic(path, text, sync);
-}
-
 std::vector<ResultRow> scan_results(const std::string& dir, std::vector<std::string>* skipped) {
   std::vector<ResultRow> rows;
   const fs::path runs = fs::path(dir) / "runs";
@@ -341,13 +338,13 @@ void link_or_copy_tree(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 MergeSummary merge_sweeps(const MergeOptions& options, std::ostream& log) {
-  if (options.inputs.empty()) throw InputError({{"merge", std::string("give at least one sweep directory")}});
-  if (options.output.empty()) throw InputError({{"-o", std::string("give the output directory")}});
+  if (options.inputs.empty()) throw InputError({{"inputs", std::string("give at least one sweep directory")}});
+  if (options.output.empty()) throw InputError({{"output", std::string("give the output directory")}});
   std::error_code ec;
   for (const auto& in : options.inputs) {
     if (!fs::is_directory(in, ec)) throw InputError({{in, "not a directory"}});
     if (fs::exists(options.output, ec) && fs::equivalent(in, options.output, ec))
-      throw InputError({{"-o", "the output directory must not be one of the inputs (" + in + ")"}});
+      throw InputError({{"output", "the output directory must not be one of the inputs (" + in + ")"}});
   }
   // Every input must hold a sweep of the same experiment.
   std::optional<Experiment> experiment;

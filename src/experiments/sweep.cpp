@@ -20,9 +20,11 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "model/json_io.hpp"
 #include "uavrelay/evaluate.hpp"
+#include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
@@ -207,11 +209,11 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
 SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   Experiment e = read_experiment(o.experiment_path);
   if (o.seeds) {
-    if (*o.seeds < 1) throw InputError({{"--seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
+    if (*o.seeds < 1) throw InputError({{"seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
     set_seed_count(e, *o.seeds);
   }
-  if (o.jobs < 1) throw InputError({{"--jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
-  if (o.dir.empty()) throw InputError({{"-o", std::string("give the sweep directory")}});
+  if (o.jobs < 1) throw InputError({{"jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
+  if (o.dir.empty()) throw InputError({{"dir", std::string("give the sweep directory")}});
   {
     const auto problems = check_experiment(e);
     if (!problems.empty()) {
@@ -221,15 +223,17 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
     }
   }
   const std::vector<RunSpec> all_runs = enumerate_runs(e);
-  std::vector<RunSpec> runs = select_shard(all_runs, o.shard_index, o.shard_count);
+  int shard_index = 1, shard_count = 1;
+  if (!o.shard.empty()) std::tie(shard_index, shard_count) = parse_shard(o.shard);
+  std::vector<RunSpec> runs = select_shard(all_runs, shard_index, shard_count);
   if (o.limit && *o.limit < runs.size()) runs.resize(*o.limit);
 
   SweepSummary summary;
   summary.selected = runs.size();
   const fs::path dir(o.dir);
   const fs::path csv = dir / "results.csv";
-  const std::string tag = "sweep " + e.figure + (o.shard_count > 1 ? " shard " + std::to_string(o.shard_index) + "/" +
-                                                                       std::to_string(o.shard_count) : "");
+  const std::string tag = "sweep " + e.figure + (shard_count > 1 ? " shard " + std::to_string(shard_index) + "/" +
+                                                                     std::to_string(shard_count) : "");
 
   // ---- the directory: one experiment per directory ----
   std::error_code ec;
@@ -242,7 +246,7 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
       throw InputError({{stored.string(), std::string("cannot read the stored experiment: ") + error.what()}});
     }
     if (experiment_canonical_json(previous) != experiment_canonical_json(e))
-      throw InputError({{"-o", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
+      throw InputError({{"dir", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
                                    o.experiment_path + " in what decides the runs); use another directory"}});
   }
   std::optional<SweepLock> lock;  // not for a dry run, which writes nothing
@@ -273,7 +277,7 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   summary.already_done = runs.size() - todo.size();
 
   log << tag << ": " << all_runs.size() << " runs in the experiment";
-  if (o.shard_count > 1) log << ", " << select_shard(all_runs, o.shard_index, o.shard_count).size() << " in this shard";
+  if (shard_count > 1) log << ", " << select_shard(all_runs, shard_index, shard_count).size() << " in this shard";
   if (o.limit) log << ", limited to " << runs.size();
   log << "; " << summary.already_done << " already done, " << todo.size() << " to do, " << o.jobs << " worker"
       << (o.jobs == 1 ? "" : "s") << "\n";

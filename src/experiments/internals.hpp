@@ -1,0 +1,29 @@
+// Internals of the experiments (src/experiments/): run ids, shards and atomic files. Private to
+// the library (not installed); the tests include it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/file_io.hpp"
+#include "uavrelay/experiment.hpp"
+
+namespace uavrelay {
+
+// Keeps [A-Za-z0-9.+=-], replaces every other character by '-'.
+std::string sanitize_id_part(const std::string& text);
+// The run id of one (x, curve, method, duplex, seed); parts with an empty x or curve are left out.
+std::string make_run_id(const std::string& x, const std::string& curve, Method method, Duplex duplex,
+                        std::uint64_t seed);
+
+// Shard `index` of `count` (1-based): runs whose index % count == index - 1.
+std::vector<RunSpec> select_shard(const std::vector<RunSpec>& runs, int index, int count);
+// Parses "I/N" (1 <= I <= N); throws InputError naming the field "shard".
+std::pair<int, int> parse_shard(const std::string& text);
+
+// Writes through a temporary file in the same folder and a rename (model/file_io.hpp).
+using file_io::write_file_atomic;
+
+}  // namespace uavrelay
