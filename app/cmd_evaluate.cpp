@@ -1,4 +1,4 @@
-// `uavrelay evaluate SCENARIO PLAN [--json]`: checks a plan against MODEL.md from the two files
+// `uavrelay evaluate SCENARIO PLAN [--json]`: checks a plan against docs/MODEL.md from the two files
 // alone and prints the report (or its JSON). Exit 0 valid, 1 invalid plan, 2 bad input.
 #include <fstream>
 #include <iostream>
@@ -41,7 +41,7 @@ int run_evaluate(const EvaluateSettings& settings) {
 void register_evaluate(CLI::App& app, int& exit_code) {
   auto settings = std::make_shared<EvaluateSettings>();
   auto* sub = app.add_subcommand(
-      "evaluate", "check a plan against MODEL.md: served devices, bits, cache, every violation");
+      "evaluate", "check a plan against docs/MODEL.md: served devices, bits, cache, every violation");
   sub->add_option("scenario", settings->scenario_path, "Scenario file (uavrelay-scenario/1)")->required();
   sub->add_option("plan", settings->plan_path, "Plan file (uavrelay-plan/1)")->required();
   sub->add_flag("--json", settings->json, "Print the evaluation as one JSON object instead of the text report");

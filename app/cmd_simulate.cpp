@@ -128,7 +128,7 @@ void register_simulate(CLI::App& app, int& exit_code) {
                                    "Rician factor G, linear (>= 0; 0 = Rayleigh), instead of --rician-k-db");
   k_db->excludes(k_linear);
   sub->add_option("--loop-fading", settings->loop_fading,
-                  "FD loop gain |g_U|^2: none (deterministic 1, MODEL.md) or rayleigh (Exp(1) per slot)")
+                  "FD loop gain |g_U|^2: none (deterministic 1, docs/MODEL.md) or rayleigh (Exp(1) per slot)")
       ->check(CLI::IsMember({"none", "rayleigh"}))
       ->capture_default_str();
   sub->add_option("--threads", settings->threads, "Worker threads (0 = all hardware threads); never changes a number")

@@ -15,7 +15,7 @@ namespace {
 
 using namespace uavrelay;
 
-// MODEL.md defaults with K devices and N slots; the windows scale with N as in the paper
+// docs/MODEL.md defaults with K devices and N slots; the windows scale with N as in the paper
 // (s_k in [2, 15], e_k in [25, 50] for N = 70).
 Scenario random_scenario(int num_devices, int slots, std::mt19937_64& rng) {
   Scenario s = testing::default_scenario(slots);

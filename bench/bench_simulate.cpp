@@ -1,4 +1,4 @@
-// Speed of `uavrelay simulate`: 10,000 fading trials of a K = 20, N = 70 plan (MODEL.md
+// Speed of `uavrelay simulate`: 10,000 fading trials of a K = 20, N = 70 plan (docs/MODEL.md
 // defaults), on 1 and 2 threads, Rayleigh (G = 0) and Rician G = 10 dB (the default scenario's
 // factor; two uniforms per gain instead of one), and FD with a Rayleigh loop gain.
 // Run: build/bench/bench_simulate --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -19,7 +19,7 @@ namespace {
 
 using namespace uavrelay;
 
-// MODEL.md defaults with K = 20 devices drawn from a fixed stream (uniform positions in the
+// docs/MODEL.md defaults with K = 20 devices drawn from a fixed stream (uniform positions in the
 // 500 m square, S_k in [10, 70] Mbit, s_k in [2, 15], e_k in [25, 50]).
 Scenario default_k20_n70_scenario() {
   Scenario s = testing::default_scenario(70);

@@ -1,4 +1,4 @@
-// The straight-line, equal-share floor of MODEL.md: for each scenario file given, the devices
+// The straight-line, equal-share floor of docs/MODEL.md: for each scenario file given, the devices
 // that the plan "straight line q_I -> q_F, a1 = a2 = 1/K, p1 = P_k, p2 = P_U/K inside the
 // windows" serves in FD and in HD, with no optimization at all (and whether that plan keeps
 // the cache bound). Usage: equal_share_floor SCENARIO.json...

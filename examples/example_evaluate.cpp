@@ -1,4 +1,4 @@
-// Using the uavrelay library: read a scenario and a plan, evaluate the plan against MODEL.md,
+// Using the uavrelay library: read a scenario and a plan, evaluate the plan against docs/MODEL.md,
 // print whether it is valid and which devices it serves.
 //   example_evaluate SCENARIO.json PLAN.json
 // Built by examples/CMakeLists.txt with: target_link_libraries(example PRIVATE uavrelay::uavrelay)

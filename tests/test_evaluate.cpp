@@ -1,4 +1,4 @@
-// The evaluator (evaluate.hpp) against MODEL.md: one crafted plan per constraint that breaks
+// The evaluator (evaluate.hpp) against docs/MODEL.md: one crafted plan per constraint that breaks
 // only that constraint, the tolerance edges, the cache accounting worked by hand, the windows,
 // valid plans, the report and the JSON.
 #include <gtest/gtest.h>
@@ -32,7 +32,7 @@ constexpr double kMetresTol = 1e-9;
 
 using Names = std::set<std::string>;
 
-// MODEL.md defaults, N = 20 (straight-line steps 282.8/19 = 14.9 m < V delta = 25 m), two
+// docs/MODEL.md defaults, N = 20 (straight-line steps 282.8/19 = 14.9 m < V delta = 25 m), two
 // devices; its empty plan breaks nothing and serves nobody.
 Scenario paper_scenario() {
   Scenario s = default_scenario(20);

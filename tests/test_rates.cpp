@@ -12,7 +12,7 @@ namespace {
 using testing::default_scenario;
 using testing::make_device;
 
-// Expected values below were worked with a calculator from MODEL.md, given to 10+ significant
+// Expected values below were worked with a calculator from docs/MODEL.md, given to 10+ significant
 // digits; the code computes in double with pow/log2 (error ~1e-15 relative), so a relative
 // tolerance of 1e-9 is far above rounding and far below any modelling error.
 constexpr double kRelTol = 1e-9;
@@ -21,7 +21,7 @@ void expect_relative_near(double expected, double actual) {
   EXPECT_NEAR(actual, expected, kRelTol * std::fabs(expected)) << "expected " << expected;
 }
 
-// ---- Hand-worked numbers (MODEL.md defaults) ----
+// ---- Hand-worked numbers (docs/MODEL.md defaults) ----
 // e^-gamma = exp(-0.5772156649) = 0.5614594836
 // sigma^2 = -174 dBm/Hz + 10 log10(2e7) = -100.9897 dBm = 10^(-13.09897) W = 7.962143411e-14 W
 // omega_0 = -30 dB = 1e-3; P_k = 10 dBm = 0.01 W; P_U = 18 dBm = 0.06309573445 W; alpha = 2.4

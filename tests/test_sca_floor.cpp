@@ -14,7 +14,7 @@ namespace {
 
 using namespace uavrelay;
 
-// The devices MODEL.md's equal-share plan (1/K, P_U/K on the straight line) serves, computed
+// The devices docs/MODEL.md's equal-share plan (1/K, P_U/K on the straight line) serves, computed
 // here independently of floor.cpp: evaluate, claim what the evaluator says, and count it only
 // if the plan with those claims is valid (the cache bound may fail).
 int equal_share_served(const Scenario& s, Duplex duplex) {
@@ -86,7 +86,7 @@ TEST(Floor, TwoHundredDbmPowers) {
   for (Method m : {Method::SCA, Method::FixedTrajectory}) expect_at_least_floor(s, m, Duplex::FD, 8);
 }
 
-// The floor is a certified plan serving at least what MODEL.md's equal shares serve, in FD and
+// The floor is a certified plan serving at least what docs/MODEL.md's equal shares serve, in FD and
 // HD, and its claims are exactly the evaluator's served set.
 TEST(Floor, IsCertifiedAndAtLeastTheEqualSharePlan) {
   for (std::uint64_t seed : {1, 2, 3}) {

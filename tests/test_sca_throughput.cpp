@@ -76,7 +76,7 @@ TEST(MaxThroughput, PartialDeliveriesRaiseTheTotalWhenNotEveryoneCanBeServed) {
     final_total += tp.evaluation.total_throughput_bits / 1e6;
   }
   EXPECT_GT(phases, 0);
-  // Strictly more in sum: partial deliveries count (MODEL.md total throughput).
+  // Strictly more in sum: partial deliveries count (docs/MODEL.md total throughput).
   EXPECT_GT(final_total, start_total * 1.01);
 }
 

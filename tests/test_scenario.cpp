@@ -58,7 +58,7 @@ std::vector<InputProblem> problems_of_text(const std::string& text) {
   return problems_of([&] { scenario_from_json_text(text); });
 }
 
-// A valid scenario: MODEL.md defaults, 30 slots, 3 devices.
+// A valid scenario: docs/MODEL.md defaults, 30 slots, 3 devices.
 Scenario valid_scenario() {
   Scenario s = default_scenario(30);
   s.devices.push_back(make_device("d1", {100, 100}, 20, 2, 10));

@@ -7,7 +7,7 @@
 
 namespace uavrelay::testing {
 
-// MODEL.md defaults (area 500, GW (0,500), q_I (500,200), q_F (300,0), H 100, B 20 MHz,
+// docs/MODEL.md defaults (area 500, GW (0,500), q_I (500,200), q_F (300,0), H 100, B 20 MHz,
 // P_U 18 dBm, P_k 10 dBm, V 50, alpha 2.4, omega_0 -30 dB, delta 0.5, rho_RSI -80 dB,
 // C 1000 Mbit) with `slots` slots and no devices.
 inline Scenario default_scenario(int slots) {

@@ -1,4 +1,4 @@
-// The rate model of MODEL.md: paper Lemma 1 planning rates, FD with residual
+// The rate model of docs/MODEL.md: paper Lemma 1 planning rates, FD with residual
 // self-interference, HD; the transmission windows; the rates of a whole plan.
 #pragma once
 
@@ -22,7 +22,7 @@ struct Windows {
   int downlink_length() const { return downlink_last >= downlink_first ? downlink_last - downlink_first + 1 : 0; }
 };
 
-// Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (MODEL.md "Windows").
+// Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (docs/MODEL.md "Windows").
 Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex);
 // Last uplink slot over all devices, e_max.
 int last_uplink_slot(const Scenario& scenario);
@@ -44,7 +44,7 @@ double uplink_noise_plus_interference_w(Duplex duplex, double rsi, double other_
                                         double noise_w);
 
 // Per-slot rates (bit/s) of every device of a plan, [k][n] with n = 0..N-1; zero outside the
-// device's windows (MODEL.md: a rate earns bits only inside its window).
+// device's windows (docs/MODEL.md: a rate earns bits only inside its window).
 struct PlanRates {
   std::vector<std::vector<double>> uplink_bps;
   std::vector<std::vector<double>> downlink_bps;

@@ -1,4 +1,4 @@
-// The evaluator: from a scenario and a plan alone, recomputes every constraint of MODEL.md,
+// The evaluator: from a scenario and a plan alone, recomputes every constraint of docs/MODEL.md,
 // every violation, the bits and cache, the throughputs, and whether the plan's claims hold.
 // It is separate from every solver and trusts nothing the plan says about itself.
 #pragma once
@@ -12,7 +12,7 @@
 namespace uavrelay {
 
 struct EvaluationOptions {
-  // Relative tolerance on every inequality (MODEL.md): lhs <= rhs passes when
+  // Relative tolerance on every inequality (docs/MODEL.md): lhs <= rhs passes when
   // lhs - rhs <= rel_tol * max(|rhs|, scale), scale being the constraint's natural size.
   double relative_tolerance = 1e-6;
   // Tolerance on the end points q[1] = q_I and q[N] = q_F (m).

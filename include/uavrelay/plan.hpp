@@ -1,4 +1,4 @@
-// A plan: trajectory, bandwidth and power of every link in every slot (FORMATS.md).
+// A plan: trajectory, bandwidth and power of every link in every slot (docs/FILES.md).
 #pragma once
 
 #include <string>
@@ -47,11 +47,11 @@ struct Plan {
   std::string provenance_json;
 };
 
-// A plan of all zeros on the straight line q_I -> q_F (MODEL.md fixed-trajectory line).
+// A plan of all zeros on the straight line q_I -> q_F (docs/MODEL.md fixed-trajectory line).
 Plan empty_plan(const Scenario& scenario, Duplex duplex);
 // q[n] = q_I + (n-1)/(N-1) (q_F - q_I).
 std::vector<Vec2> straight_line(const Scenario& scenario);
-// The equal shares of MODEL.md on the straight line: inside its windows every device gets
+// The equal shares of docs/MODEL.md on the straight line: inside its windows every device gets
 // a1 = a2 = 1/K, p1 = P_k, p2 = P_U/K; nothing outside them. All devices claimed unserved.
 Plan equal_share_plan(const Scenario& scenario, Duplex duplex);
 
@@ -59,7 +59,7 @@ Plan equal_share_plan(const Scenario& scenario, Duplex duplex);
 // format tag) and throws InputError naming the field.
 void check_plan_shape(const Scenario& scenario, const Plan& plan);
 
-// JSON (FORMATS.md "uavrelay-plan/1"). The readers throw InputError naming the field.
+// JSON (docs/FILES.md "uavrelay-plan/1"). The readers throw InputError naming the field.
 Plan plan_from_json_text(const std::string& text);
 Plan read_plan(const std::string& path);
 std::string plan_to_json_text(const Plan& plan);  // deterministic

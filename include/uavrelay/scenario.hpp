@@ -1,4 +1,4 @@
-// A scenario: the plain data of one mission (MODEL.md), SI units inside.
+// A scenario: the plain data of one mission (docs/MODEL.md), SI units inside.
 // One way in: read_scenario / scenario_from_json, generate_scenario and test fixtures all
 // produce this struct, and validate() checks it once.
 #pragma once
@@ -102,7 +102,7 @@ std::vector<InputProblem> validate(const Scenario& scenario);
 // validate() and throw InputError if anything is wrong.
 void require_valid(const Scenario& scenario);
 
-// JSON (FORMATS.md "uavrelay-scenario/1"). The readers validate and throw InputError.
+// JSON (docs/FILES.md "uavrelay-scenario/1"). The readers validate and throw InputError.
 Scenario scenario_from_json_text(const std::string& text);
 Scenario read_scenario(const std::string& path);
 // Deterministic text: the same scenario always gives the same bytes.
@@ -117,7 +117,7 @@ double linear_to_db(double linear);
 // Noise over the band when the file gives none: -174 dBm/Hz + 10 log10(B).
 double default_noise_w(double bandwidth_hz);
 
-// ---- Generator (MODEL.md defaults, FIGURES.md presets) ----
+// ---- Generator (docs/MODEL.md defaults, FIGURES.md presets) ----
 // Presets: paper-default, fig3, fig6, fig7, fig8, fig10, fig11 (and fig4, fig5, fig9).
 // `overrides` are key=value settings (see generator_keys()); `seed` drives a fixed engine
 // (mt19937_64 with our own mapping to ranges), so the same inputs give the same scenario on

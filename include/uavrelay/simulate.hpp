@@ -3,7 +3,7 @@
 // A plan is made with the expected-rate lower bound of paper Lemma 1 (gain e^-gamma). In the
 // air every link of every slot fades: each trial draws an independent Rician small-scale gain
 // |h|^2 (unit mean, factor G) per link and slot, and in FD optionally a Rayleigh loop gain
-// |g_U|^2 per slot, then evaluates the instantaneous rates, bits and cache of MODEL.md.
+// |g_U|^2 per slot, then evaluates the instantaneous rates, bits and cache of docs/MODEL.md.
 // Results are a function of (scenario, plan, trials, seed, G, loop fading) only: trial t draws
 // from its own stream derived from (seed, t), and every reduction runs in trial order, so the
 // number of threads never changes a number.
@@ -67,7 +67,7 @@ double nearest_rank_percentile(std::vector<double>& values, double percent);
 // ---- The simulation ----
 
 enum class LoopFading {
-  None,      // |g_U|^2 = 1 in every slot (MODEL.md default)
+  None,      // |g_U|^2 = 1 in every slot (docs/MODEL.md default)
   Rayleigh,  // |g_U|^2 ~ Exp(1), drawn per slot, shared by every uplink of the slot
 };
 const char* to_string(LoopFading loop_fading);             // "none", "rayleigh"
@@ -84,7 +84,7 @@ struct SimulationOptions {
 // Throws InputError naming the option when an option is out of range.
 void check_simulation_options(const SimulationOptions& options);
 
-// Per device. Uplink / downlink bits are the raw sums rawU_k[N], rawD_k[N] of MODEL.md, not
+// Per device. Uplink / downlink bits are the raw sums rawU_k[N], rawD_k[N] of docs/MODEL.md, not
 // capped at S_k, in Mbit.
 struct DeviceSimulation {
   std::string id;

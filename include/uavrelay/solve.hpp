@@ -68,7 +68,7 @@ struct Settings {
   // same at the expansion point: a*Phi = ((b a + Phi/b)^2 - (b a - Phi/b)^2)/4 with
   // b^2 = Phi0/a0. false = the paper's (36) as written (b = 1, rates in Mbit/s).
   bool balanced_product_split = true;
-  // The cache bound (P13:g), safe form of MODEL.md, via running-sum variables (one sparse
+  // The cache bound (P13:g), safe form of docs/MODEL.md, via running-sum variables (one sparse
   // equality per slot) instead of one dense inequality per slot. Same feasible set.
   bool running_sum_cache = true;
   // Give the trajectory a box (the hull of start, end, gateway and devices) and zeta, tau,

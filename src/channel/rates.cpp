@@ -1,4 +1,4 @@
-// The rate model of MODEL.md ("Rates", "Windows", "Fading"): paper Lemma 1 planning rates
+// The rate model of docs/MODEL.md ("Rates", "Windows", "Fading"): paper Lemma 1 planning rates
 // (eq. Lemma1_1, Lemma1_2), the instantaneous rates of paper (10), the FD residual
 // self-interference of paper (8), and the transmission windows of each device.
 #include <algorithm>
@@ -16,7 +16,7 @@ double planning_gain() {
   return gain;
 }
 
-// A negative bandwidth or power is a constraint violation (MODEL.md 2, 3) that the evaluator
+// A negative bandwidth or power is a constraint violation (docs/MODEL.md 2, 3) that the evaluator
 // reports; for the rates it earns nothing and interferes with nothing, so that a broken plan
 // never yields NaN or negative bits.
 double physical(double value) { return std::max(value, 0.0); }
@@ -26,13 +26,13 @@ double small_scale_gain(const std::vector<std::vector<double>>* gains, int devic
   return gains ? (*gains)[device][slot_index] : planning_gain();
 }
 
-// |g_U|^2 of the FD loop in one slot, 1 unless drawn (MODEL.md "Fading").
+// |g_U|^2 of the FD loop in one slot, 1 unless drawn (docs/MODEL.md "Fading").
 double loop_gain(const std::vector<double>* loop, int slot_index) {
   return loop ? (*loop)[slot_index] : 1.0;
 }
 
 // Sum over all devices of the downlink power of every slot, sum_j p2[j][n]. All of it
-// interferes in FD, inside or outside the devices' windows (MODEL.md "Windows").
+// interferes in FD, inside or outside the devices' windows (docs/MODEL.md "Windows").
 std::vector<double> total_downlink_power_per_slot(const Plan& plan, int slots) {
   std::vector<double> total(slots, 0.0);
   for (const auto& device : plan.devices)

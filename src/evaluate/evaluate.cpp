@@ -1,4 +1,4 @@
-// The evaluator of MODEL.md: from a scenario and a plan alone it recomputes the rates, the
+// The evaluator of docs/MODEL.md: from a scenario and a plan alone it recomputes the rates, the
 // bits, the cache and every constraint ("Constraints every plan must meet" 1-5), records every
 // violation, and decides which devices are served. It shares nothing with the solvers except
 // the rate model (channel.hpp). Constraint names and tolerances: docs/EVALUATOR.md.
@@ -50,7 +50,7 @@ std::string format(const char* pattern, ...) {
 
 double mbit(double bits) { return bits / kBitsPerMbit; }
 
-// lhs <= rhs passes when lhs - rhs <= rel_tol * max(|rhs|, scale) (MODEL.md: relative 1e-6).
+// lhs <= rhs passes when lhs - rhs <= rel_tol * max(|rhs|, scale) (docs/MODEL.md: relative 1e-6).
 struct Tolerance {
   double relative;
   double allowed_excess(double rhs, double scale) const { return relative * std::max(std::fabs(rhs), scale); }

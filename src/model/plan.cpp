@@ -1,5 +1,5 @@
-// Plans built from a scenario alone (empty, straight line, MODEL.md equal shares) and the
-// shape check every reader of a plan runs before evaluating it (FORMATS.md "Plan").
+// Plans built from a scenario alone (empty, straight line, docs/MODEL.md equal shares) and the
+// shape check every reader of a plan runs before evaluating it (docs/FILES.md "Plan").
 #include <algorithm>
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-// Plan files (FORMATS.md "uavrelay-plan/1"): reader that names the field of every problem
+// Plan files (docs/FILES.md "uavrelay-plan/1"): reader that names the field of every problem
 // (down to one slot of one series), and a deterministic writer with one-line number series.
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// validate(): every rule a scenario must meet (MODEL.md, FORMATS.md), checked on the struct so
+// validate(): every rule a scenario must meet (docs/MODEL.md, docs/FILES.md), checked on the struct so
 // that files, the generator and code-built scenarios all pass the same gate. Problems name the
 // field as the file spells it and state values in the file's units (Mbit, dBm).
 #include <cmath>

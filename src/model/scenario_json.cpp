@@ -1,4 +1,4 @@
-// Scenario files (FORMATS.md "uavrelay-scenario/1"): reader that reports every problem with
+// Scenario files (docs/FILES.md "uavrelay-scenario/1"): reader that reports every problem with
 // the field's path, and a deterministic writer whose output reads back to the same bytes.
 #include <climits>
 #include <cmath>

@@ -18,7 +18,7 @@ struct FloorPlan {
 };
 
 // The best certified straight-line equal-share plan, by served count then total throughput.
-// Two share rules are tried: MODEL.md's 1/K and P_U/K, and, per slot, an equal share among
+// Two share rules are tried: docs/MODEL.md's 1/K and P_U/K, and, per slot, an equal share among
 // the devices still planned for whose window holds the slot. For each, the evaluator decides
 // whom the plan serves; the devices it does not serve get nothing, the weakest half of them
 // are dropped and the rest re-shared, greedily, until the evaluator certifies the claim set

@@ -73,7 +73,7 @@ class Engine {
     return spec;
   }
 
-  // Psi^(0): the straight line with the equal shares of MODEL.md in every active device's
+  // Psi^(0): the straight line with the equal shares of docs/MODEL.md in every active device's
   // windows and no bits yet (r = 0, lambda = 0). It is feasible for (P13) by construction,
   // so (P13_1) is not needed to find a start (see docs/ALGORITHM.md).
   Iterate initial_point(const std::vector<bool>& active) const {

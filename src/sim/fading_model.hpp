@@ -19,7 +19,7 @@
 
 namespace uavrelay::sim {
 
-// Relative tolerance of the evaluator (MODEL.md), used for "served" and for the cache bound.
+// Relative tolerance of the evaluator (docs/MODEL.md), used for "served" and for the cache bound.
 constexpr double kRelativeTolerance = 1e-6;
 
 struct FadingLink {
