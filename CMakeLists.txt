@@ -27,8 +27,8 @@ target_include_directories(uavrelay
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
-# Ipopt is a private dependency: no public header includes it.
-target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE PkgConfig::IPOPT)
+# Ipopt and nlohmann_json are private dependencies: no public header includes them.
+target_link_libraries(uavrelay PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT)
 
 # The thin command-line tool.
 file(GLOB UAVRELAY_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
@@ -36,7 +36,7 @@ add_executable(uavrelay_cli ${UAVRELAY_APP_SOURCES})
 set_target_properties(uavrelay_cli PROPERTIES OUTPUT_NAME uavrelay RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(uavrelay_cli PRIVATE -Wall -Wextra)
 target_link_libraries(uavrelay_cli PRIVATE uavrelay)
-target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11)
+target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(UAVRELAY_BUILD_EXAMPLES)
   add_subdirectory(examples)

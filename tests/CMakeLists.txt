@@ -8,7 +8,7 @@ foreach(src ${UAVRELAY_TEST_SOURCES})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE uavrelay GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE uavrelay nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     UAVRELAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}" UAVRELAY_CLI="$<TARGET_FILE:uavrelay_cli>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

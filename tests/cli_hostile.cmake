@@ -70,6 +70,9 @@ expect 2 '-o: .*is an input file' \"$exe\" solve \"$w/v.json\" -q -o \"$w/v.json
 cmp \"$tiny\" \"$w/v.json\" || { echo 'FAIL: the scenario was changed'; exit 1; }
 ln -s v.json \"$w/link.json\"
 expect 2 '-o: .*is an input file' \"$exe\" solve \"$w/v.json\" -q -o \"$w/link.json\"
+cp \"$experiment\" \"$w/e.json\"
+expect 2 '-o: .*e\\.json is a file, not a sweep folder \\(it is the experiment file\\)' \"$exe\" sweep \"$w/e.json\" -o \"$w/e.json\" --limit 1
+cmp \"$experiment\" \"$w/e.json\" || { echo 'FAIL: the experiment was changed'; exit 1; }
 expect 2 '--log: .*is an input file' \"$exe\" solve \"$w/v.json\" -q -o \"$w/p.json\" --log \"$w/v.json\"
 cmp \"$tiny\" \"$w/v.json\" || { echo 'FAIL: the scenario was changed'; exit 1; }
 ")

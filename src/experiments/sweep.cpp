@@ -215,6 +215,13 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   if (o.jobs < 1) throw InputError({{"jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
   if (o.dir.empty()) throw InputError({{"dir", std::string("give the sweep directory")}});
   {
+    // An output that is an input (or any file) is refused before anything is written.
+    std::error_code ec;
+    if (fs::exists(o.dir, ec) && !fs::is_directory(o.dir, ec))
+      throw InputError({{"dir", o.dir + " is a file, not a sweep folder" +
+                                    (fs::equivalent(o.dir, o.experiment_path, ec) ? " (it is the experiment file)" : "")}});
+  }
+  {
     const auto problems = check_experiment(e);
     if (!problems.empty()) {
       std::vector<InputProblem> all;
