@@ -2,6 +2,7 @@
 #include "sca/floor.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 
 #include "uavrelay/channel.hpp"
@@ -10,8 +11,9 @@ namespace uavrelay::sca {
 
 namespace {
 
-// Rounds of "drop the weakest half and re-share", and cache-overflow drops per round, at most:
-// halving reaches one device in log2(K) <= 17 rounds; the cap only bounds hostile cases.
+// Rounds of "drop the weakest half and re-share", and evaluations per certification, at most:
+// halving reaches one device in log2(K) <= 17 rounds, doubling cache drops all of K in 17
+// evaluations; the caps only bound hostile cases.
 constexpr int kMaxRounds = 40;
 constexpr int kMaxCacheDrops = 64;
 
@@ -66,6 +68,7 @@ bool better(const FloorPlan& candidate, const FloorPlan& best) {
 FloorPlan certify_claims(const Scenario& s, const Plan& base, std::vector<bool> claimed) {
   const int K = s.num_devices();
   FloorPlan out;
+  int cache_drops = 1;  // doubles at each cache overflow: log2(K) evaluations at most
   for (int attempt = 0; attempt <= kMaxCacheDrops; ++attempt) {
     Plan plan = base;
     for (int k = 0; k < K; ++k) {
@@ -88,19 +91,28 @@ FloorPlan certify_claims(const Scenario& s, const Plan& base, std::vector<bool> 
     std::vector<bool> next(K, false);
     for (int k = 0; k < K; ++k) next[k] = claimed[k] && ev.devices[k].served;
     if (next == claimed) {
-      // The claims hold but something else does not (the cache): drop the largest device.
-      int largest = -1;
+      // The claims hold but something else does not (the cache): drop the largest devices,
+      // twice as many as the last time.
+      std::vector<int> by_size;
       for (int k = 0; k < K; ++k)
-        if (claimed[k] && (largest < 0 || s.devices[k].data_bits > s.devices[largest].data_bits)) largest = k;
-      if (largest < 0) return out;  // nothing claimed and still invalid: no floor
-      next[largest] = false;
+        if (claimed[k]) by_size.push_back(k);
+      if (by_size.empty()) return out;  // nothing claimed and still invalid: no floor
+      std::sort(by_size.begin(), by_size.end(),
+                [&](int a, int b) { return s.devices[a].data_bits > s.devices[b].data_bits; });
+      for (int i = 0; i < cache_drops && i < static_cast<int>(by_size.size()); ++i) next[by_size[i]] = false;
+      cache_drops *= 2;
     }
     claimed = std::move(next);
   }
   return out;
 }
 
-FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Windows>& windows, ShareRule rule) {
+FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Windows>& windows, ShareRule rule,
+                         double extra_seconds) {
+  const auto started = std::chrono::steady_clock::now();
+  auto out_of_time = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > extra_seconds;
+  };
   const int K = s.num_devices();
   std::vector<bool> planned(K);
   for (int k = 0; k < K; ++k) planned[k] = windows[k].uplink_length() > 0 && windows[k].downlink_length() > 0;
@@ -117,7 +129,7 @@ FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Win
     FloorPlan candidate = certify_claims(s, plan, served);
     if (candidate.ok && better(candidate, best)) best = std::move(candidate);
     // With 1/K shares dropping a device frees nothing for the others: one round is the rule.
-    if (unserved.empty() || rule == ShareRule::OneOverK) break;
+    if (unserved.empty() || rule == ShareRule::OneOverK || out_of_time()) break;
     // Drop the weakest half of the unserved (at least one); the rest share what they freed.
     std::sort(unserved.begin(), unserved.end(),
               [&](int a, int b) { return progress(s, ev, a) < progress(s, ev, b); });
@@ -129,11 +141,11 @@ FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Win
 
 }  // namespace
 
-FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex) {
+FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex, double extra_seconds) {
   std::vector<Windows> windows;
   for (int k = 0; k < scenario.num_devices(); ++k) windows.push_back(device_windows(scenario, k, duplex));
-  FloorPlan best = floor_for_rule(scenario, duplex, windows, ShareRule::OneOverK);
-  FloorPlan per_slot = floor_for_rule(scenario, duplex, windows, ShareRule::PerSlot);
+  FloorPlan best = floor_for_rule(scenario, duplex, windows, ShareRule::OneOverK, extra_seconds);
+  FloorPlan per_slot = floor_for_rule(scenario, duplex, windows, ShareRule::PerSlot, extra_seconds);
   if (per_slot.ok && better(per_slot, best)) best = std::move(per_slot);
   return best;
 }

@@ -5,6 +5,8 @@
 // the straight line handles trivially. Private to the library.
 #pragma once
 
+#include <limits>
+
 #include "uavrelay/evaluate.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
@@ -22,7 +24,11 @@ struct FloorPlan {
 // the devices still planned for whose window holds the slot. For each, the evaluator decides
 // whom the plan serves; the devices it does not serve get nothing, the weakest half of them
 // are dropped and the rest re-shared, greedily, until the evaluator certifies the claim set
-// (a cache overflow drops the largest served device). O(K N log K) evaluator work.
-FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex);
+// (a cache overflow drops the largest served devices, 1, 2, 4, ...). O(K N log K)
+// evaluator work.
+// `extra_seconds` bounds the time spent on the per-slot rule beyond its first round (the
+// 1/K rule, the guarantee, always runs in full: a few evaluations).
+FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex,
+                              double extra_seconds = std::numeric_limits<double>::infinity());
 
 }  // namespace uavrelay::sca

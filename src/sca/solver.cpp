@@ -654,8 +654,11 @@ std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active)
 // The guarantee of floor.hpp: a certified SCA plan that serves fewer than the straight-line
 // equal-share plan is replaced by it (the message says so); so is a failed certification.
 void keep_above_floor(const Scenario& scenario, const Settings& settings, Certified& served,
-                      std::ostringstream& notes) {
-  FloorPlan floor = straight_line_floor(scenario, settings.duplex);
+                      std::ostringstream& notes, double elapsed_s) {
+  // Within a time limit, the per-slot refinement gets what is left (the 1/K floor always runs).
+  const double left = settings.time_limit_s > 0 ? std::max(0.0, settings.time_limit_s - elapsed_s)
+                                                : std::numeric_limits<double>::infinity();
+  FloorPlan floor = straight_line_floor(scenario, settings.duplex, left);
   if (!floor.ok || (served.ok && floor.evaluation.served <= served.evaluation.served)) return;
   notes << "the " << to_string(settings.method) << " plan "
         << (served.ok ? "served " + std::to_string(served.evaluation.served) : std::string("was not certified"))
@@ -714,7 +717,7 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
     phase = max_served_loop(engine);
     engine.set_deadline_fraction(then_throughput ? 0.6 : 1.0);
     served = certify(engine, phase.point, false, notes);
-    keep_above_floor(scenario, settings, served, notes);
+    keep_above_floor(scenario, settings, served, notes, engine.elapsed());
     if (!served.ok) {
       result.status = SolveStatus::CertificationFailed;
       result.message = served.message + "; " + notes.str();
