@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `make bench`: the Google Benchmark programs (evaluator, simulator), then a solve-time table.
+# `make bench`: the Google Benchmark programs (evaluator, simulator, floor), then a solve-time table.
 #
 #   bash scripts/bench.sh BUILD_DIR          e.g.  bash scripts/bench.sh build
 #
@@ -52,7 +52,7 @@ status=0
 
 # ---- Google Benchmark programs ----
 if [ "$micro" != 0 ]; then
-  for prog in bench_evaluate bench_simulate; do
+  for prog in bench_evaluate bench_simulate bench_floor; do
     exe=$benchdir/$prog
     if [ ! -x "$exe" ]; then
       printf '==> %s: not built (Google Benchmark not found at configure time?), skipped\n' "$exe" >&2
