@@ -87,6 +87,11 @@ expect 4 's\\.json: error while writing' sh -c 'trap \"\" XFSZ; ulimit -f 1; exe
 expect 4 'p\\.json: error while writing' sh -c 'trap \"\" XFSZ; ulimit -f 1; exec \"$0\" solve \"$1\" -q -o \"$2\"' \"$exe\" \"$tiny\" \"$w/p.json\"
 [ \"$(cat \"$w/p.json\")\" = previous ] || { echo 'FAIL: the previous plan file was lost'; exit 1; }
 [ -z \"$(ls \"$w\" | grep tmp)\" ] || { echo 'FAIL: a temporary file was left'; ls \"$w\"; exit 1; }
+# Through a symbolic link the file it points to is replaced; the link stays a link.
+ln -s s.json \"$w/link.json\"
+\"$exe\" generate --preset paper-default -o \"$w/link.json\" || { echo 'FAIL: generate through a link'; exit 1; }
+[ -L \"$w/link.json\" ] || { echo 'FAIL: the link was replaced by a file'; exit 1; }
+grep -q uavrelay-scenario \"$w/s.json\" || { echo 'FAIL: the linked file was not written'; exit 1; }
 ")
 
 # Defect 7: output that cannot be written exits non-zero with a message.

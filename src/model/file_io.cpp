@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -28,7 +29,15 @@ std::string read_text_file(const std::string& path) {
   return buffer.str();
 }
 
-void write_file_atomic(const std::string& path, const std::string& text, bool sync) {
+void write_file_atomic(const std::string& given_path, const std::string& text, bool sync) {
+  // Through a symbolic link, the file it points to is replaced (not the link itself).
+  std::string path = given_path;
+  struct stat link_info {};
+  if (::lstat(given_path.c_str(), &link_info) == 0 && S_ISLNK(link_info.st_mode)) {
+    std::error_code ec;
+    const std::filesystem::path target = std::filesystem::weakly_canonical(given_path, ec);
+    if (!ec) path = target.string();
+  }
   struct stat info {};
   const bool exists = ::stat(path.c_str(), &info) == 0;
   if (exists && S_ISDIR(info.st_mode)) throw IoError(path, "is a folder, not a file: cannot write it");
