@@ -206,7 +206,10 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
   return row;
 }
 
-SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
+namespace {
+
+// The experiment of a sweep, checked with the options: every problem names its field.
+Experiment sweep_experiment(const SweepOptions& o) {
   Experiment e = read_experiment(o.experiment_path);
   if (o.seeds) {
     if (*o.seeds < 1) throw InputError({{"seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
@@ -221,14 +224,269 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
       throw InputError({{"dir", o.dir + " is a file, not a sweep folder" +
                                     (fs::equivalent(o.dir, o.experiment_path, ec) ? " (it is the experiment file)" : "")}});
   }
-  {
-    const auto problems = check_experiment(e);
-    if (!problems.empty()) {
-      std::vector<InputProblem> all;
-      for (const auto& p : problems) all.push_back({o.experiment_path + ": " + p.path, p.message});
-      throw InputError(all);
-    }
+  const auto problems = check_experiment(e);
+  if (!problems.empty()) {
+    std::vector<InputProblem> all;
+    for (const auto& p : problems) all.push_back({o.experiment_path + ": " + p.path, p.message});
+    throw InputError(all);
   }
+  return e;
+}
+
+// One experiment per directory: a DIR/experiment.json that decides other runs is refused.
+void check_same_experiment(const SweepOptions& o, const Experiment& e, const fs::path& stored) {
+  std::error_code ec;
+  if (!fs::exists(stored, ec)) return;
+  Experiment previous;
+  try {
+    previous = read_experiment(stored.string());
+  } catch (const InputError& error) {
+    throw InputError({{stored.string(), std::string("cannot read the stored experiment: ") + error.what()}});
+  }
+  if (experiment_canonical_json(previous) != experiment_canonical_json(e))
+    throw InputError({{"dir", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
+                                 o.experiment_path + " in what decides the runs); use another directory"}});
+}
+
+// The finished runs that stay finished (their ids go into `done`): not a failure to retry, and
+// a certified run still has its plan.json.
+std::vector<ResultRow> kept_results(const SweepOptions& o, const fs::path& dir, const std::string& tag,
+                                    std::ostream& log, std::set<std::string>& done) {
+  std::vector<std::string> skipped;
+  std::vector<ResultRow> keep;
+  std::error_code ec;
+  for (auto& row : scan_results(o.dir, &skipped)) {
+    if (o.retry_failed && row.is_failure()) continue;  // its result.json goes when it reruns
+    if (row.certified && !fs::exists(dir / "runs" / row.run_id / "plan.json", ec)) {
+      log << tag << ": " << row.run_id << " is recorded as certified but its plan.json is missing; redone\n";
+      continue;
+    }
+    done.insert(row.run_id);
+    keep.push_back(std::move(row));
+  }
+  for (const auto& s : skipped) log << tag << ": ignored an unreadable result (the run is redone): " << s << "\n";
+  return keep;
+}
+
+// SIGINT/SIGTERM/SIGHUP stop the sweep cleanly (the killed runs are redone next time), and a
+// closed stderr (sweep ... 2>&1 | head) must not kill it; the old handlers come back on exit.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+    sigaction(SIGHUP, &action, &old_hup_);
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGPIPE, &ignore, &old_pipe_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGHUP, &old_hup_, nullptr);
+    sigaction(SIGPIPE, &old_pipe_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {}, old_hup_ {}, old_pipe_ {};
+};
+
+// The worker processes of one sweep: one fork per run, at most `jobs` at a time; each finished
+// run's row is appended to results.csv and counted in the summary.
+class WorkerPool {
+ public:
+  WorkerPool(const Experiment& e, const SweepOptions& o, const fs::path& dir, const std::vector<RunSpec>& todo,
+             std::size_t selected, const std::string& tag, SweepSummary& summary, std::ostream& log)
+      : e_(e), o_(o), dir_(dir), todo_(todo), selected_(selected), tag_(tag), summary_(summary), log_(log),
+        append_(dir / "results.csv", std::ios::app) {}
+
+  // Runs every run of `todo` (or until a stop signal); kills the running workers on a stop.
+  void run_all() {
+    while (!g_stop_signal && (next_ < todo_.size() || !workers_.empty())) {
+      while (!g_stop_signal && workers_.size() < static_cast<std::size_t>(o_.jobs) && next_ < todo_.size())
+        launch(todo_[next_++]);
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid > 0) {
+        finish(pid, status);
+        continue;
+      }
+      if (pid < 0 && errno != EINTR && errno != ECHILD)
+        throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+      kill_overdue();
+      if (o_.progress_interval_s > 0 && seconds_since(last_progress_) >= o_.progress_interval_s) progress(nullptr, true);
+      struct timespec pause {0, 20 * 1000 * 1000};
+      ::nanosleep(&pause, nullptr);
+    }
+    if (g_stop_signal) stop();
+  }
+  double elapsed() const { return seconds_since(started_); }
+
+ private:
+  void launch(const RunSpec& run) {
+    const fs::path run_dir = dir_ / "runs" / run.id;
+    fs::create_directories(run_dir);
+    log_.flush();
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+    if (pid == 0) work(run, run_dir);  // never returns
+    workers_[pid] = Worker{run, Clock::now(), false};
+  }
+
+  // ---- the worker process ----
+  [[noreturn]] void work(const RunSpec& run, const fs::path& run_dir) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // the sweep killed (even -9): its workers go too
+    if (::getppid() != parent_) ::_exit(111);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
+    signal(SIGPIPE, SIG_DFL);
+    const int out = ::open((run_dir / "worker.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out >= 0) {
+      ::dup2(out, 1);
+      ::dup2(out, 2);
+      ::close(out);
+    }
+    int code = 0;
+    try {
+      (void)execute_run(e_, run, run_dir.string());
+    } catch (const IoError& error) {
+      // A file could not be written (disk full...): no result, so the run is redone next
+      // time instead of being recorded as a permanent "error".
+      std::fprintf(stderr, "error: %s\n", error.what());
+      code = kWorkerIoError;
+    } catch (const std::exception& error) {
+      // Unexpected: still leave a row, with the reason.
+      std::fprintf(stderr, "error: %s\n", error.what());
+      try {
+        ResultRow row = base_row(e_, run);
+        row.status = "error";
+        row.message = error.what();
+        write_file_atomic((run_dir / "result.json").string(), result_to_json_text(row), true);
+      } catch (...) {
+        code = 3;
+      }
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::_exit(code);
+  }
+
+  void finish(pid_t pid, int status) {
+    const auto it = workers_.find(pid);
+    if (it == workers_.end()) return;
+    const Worker w = it->second;
+    workers_.erase(it);
+    if (g_stop_signal) return;  // stopping: whatever it left is redone next time
+    const fs::path run_dir = dir_ / "runs" / w.run.id;
+    const fs::path result = run_dir / "result.json";
+    if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerIoError) {
+      ++summary_.io_errors;
+      ++summary_.ran;
+      log_ << tag_ << ": " << w.run.id << ": could not write its files (see " << (run_dir / "worker.log").string()
+           << "); not recorded, redone next time\n";
+      return;
+    }
+    ResultRow row;
+    bool have = false;
+    std::error_code ec;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(result, ec)) {
+      try {
+        row = result_from_json_text(json_io::read_text_file(result.string()), result.string());
+        have = true;
+      } catch (const InputError&) {
+      }
+    }
+    if (!have) {
+      std::string why;
+      if (w.timed_out)
+        why = "killed after solver.kill_after_s = " + json_io::number_text(e_.kill_after_s) + " s";
+      else if (WIFSIGNALED(status))
+        why = std::string("the worker died of signal ") + std::to_string(WTERMSIG(status)) + " (" +
+              strsignal(WTERMSIG(status)) + "); see worker.log";
+      else
+        why = "the worker exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result; see worker.log";
+      row = failed_row(e_, w.run, run_dir.string(), w.timed_out ? "killed-timeout" : "crashed", why,
+                       seconds_since(w.started));
+      write_file_atomic(result.string(), result_to_json_text(row), true);
+    }
+    append_ << result_csv_line(row) << "\n";
+    append_.flush();
+    ++summary_.ran;
+    if (!row.certified) ++summary_.failed;
+    progress(&row, summary_.ran == todo_.size());
+  }
+
+  void kill_overdue() {
+    if (e_.kill_after_s <= 0) return;
+    for (auto& [pid, w] : workers_)
+      if (!w.timed_out && seconds_since(w.started) > e_.kill_after_s) {
+        w.timed_out = true;
+        ::kill(pid, SIGKILL);
+      }
+  }
+
+  void stop() {
+    summary_.interrupted = true;
+    log_ << tag_ << ": stopped by signal " << g_stop_signal << "; stopping " << workers_.size()
+         << " running worker(s); their runs are redone next time\n";
+    for (const auto& entry : workers_) ::kill(entry.first, SIGKILL);
+    for (const auto& entry : workers_) {
+      int status = 0;
+      while (::waitpid(entry.first, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    workers_.clear();
+  }
+
+  void progress(const ResultRow* row, bool force) {
+    if (!force && o_.progress_interval_s > 0 && seconds_since(last_progress_) < o_.progress_interval_s) return;
+    last_progress_ = Clock::now();
+    const double elapsed = seconds_since(started_);
+    const std::size_t left = todo_.size() - summary_.ran;
+    const double eta = summary_.ran ? elapsed / summary_.ran * left : NAN;
+    log_ << tag_ << ": " << summary_.already_done + summary_.ran << "/" << selected_ << " done, " << summary_.failed
+         << " failed (no certified plan), elapsed " << clock_text(elapsed) << ", left ~" << clock_text(eta);
+    if (row) {
+      log_ << "  [" << row->run_id << " " << row->status;
+      if (row->served) log_ << ", served " << *row->served << "/" << row->devices;
+      char t[32];
+      std::snprintf(t, sizeof t, ", %.1f s]", row->wall_s);
+      log_ << t;
+    }
+    log_ << "\n";
+    log_.flush();
+  }
+
+  const Experiment& e_;
+  const SweepOptions& o_;
+  const fs::path dir_;
+  const std::vector<RunSpec>& todo_;
+  const std::size_t selected_;
+  const std::string tag_;
+  SweepSummary& summary_;
+  std::ostream& log_;
+  std::ofstream append_;
+  const pid_t parent_ = ::getpid();
+  const Clock::time_point started_ = Clock::now();
+  Clock::time_point last_progress_ = Clock::now();
+  std::map<pid_t, Worker> workers_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
+  const Experiment e = sweep_experiment(o);
   const std::vector<RunSpec> all_runs = enumerate_runs(e);
   int shard_index = 1, shard_count = 1;
   if (!o.shard.empty()) std::tie(shard_index, shard_count) = parse_shard(o.shard);
@@ -239,45 +497,17 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   summary.selected = runs.size();
   const fs::path dir(o.dir);
   const fs::path csv = dir / "results.csv";
+  const fs::path stored = dir / "experiment.json";
   const std::string tag = "sweep " + e.figure + (shard_count > 1 ? " shard " + std::to_string(shard_index) + "/" +
                                                                      std::to_string(shard_count) : "");
-
-  // ---- the directory: one experiment per directory ----
-  std::error_code ec;
-  const fs::path stored = dir / "experiment.json";
-  if (fs::exists(stored, ec)) {
-    Experiment previous;
-    try {
-      previous = read_experiment(stored.string());
-    } catch (const InputError& error) {
-      throw InputError({{stored.string(), std::string("cannot read the stored experiment: ") + error.what()}});
-    }
-    if (experiment_canonical_json(previous) != experiment_canonical_json(e))
-      throw InputError({{"dir", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
-                                   o.experiment_path + " in what decides the runs); use another directory"}});
-  }
+  check_same_experiment(o, e, stored);
   std::optional<SweepLock> lock;  // not for a dry run, which writes nothing
   if (!o.dry_run) {
     fs::create_directories(dir);
     lock.emplace(dir);
   }
-  std::vector<std::string> skipped;
-  std::vector<ResultRow> finished = scan_results(o.dir, &skipped);
   std::set<std::string> done;
-  {
-    std::vector<ResultRow> keep;
-    for (auto& row : finished) {
-      if (o.retry_failed && row.is_failure()) continue;  // its result.json goes when it reruns
-      // A certified run whose plan.json is gone is no longer certified: redo it.
-      if (row.certified && !fs::exists(dir / "runs" / row.run_id / "plan.json", ec)) {
-        log << tag << ": " << row.run_id << " is recorded as certified but its plan.json is missing; redone\n";
-        continue;
-      }
-      done.insert(row.run_id);
-      keep.push_back(std::move(row));
-    }
-    finished = std::move(keep);
-  }
+  std::vector<ResultRow> finished = kept_results(o, dir, tag, log, done);
   std::vector<RunSpec> todo;
   for (const auto& run : runs)
     if (!done.count(run.id)) todo.push_back(run);
@@ -288,7 +518,6 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   if (o.limit) log << ", limited to " << runs.size();
   log << "; " << summary.already_done << " already done, " << todo.size() << " to do, " << o.jobs << " worker"
       << (o.jobs == 1 ? "" : "s") << "\n";
-  for (const auto& s : skipped) log << tag << ": ignored an unreadable result (the run is redone): " << s << "\n";
   if (o.dry_run) {
     for (std::size_t i = 0; i < todo.size() && i < 5; ++i) log << "  " << todo[i].id << "\n";
     if (todo.size() > 5) log << "  ... (" << todo.size() - 5 << " more)\n";
@@ -305,186 +534,20 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
     return summary;
   }
 
-  // ---- signals: stop cleanly; the killed runs are redone next time ----
-  g_stop_signal = 0;
-  struct sigaction action {}, old_int {}, old_term {}, old_hup {};
-  action.sa_handler = on_stop_signal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
-  sigaction(SIGHUP, &action, &old_hup);
-  // A closed stderr (sweep ... 2>&1 | head) must not kill the sweep.
-  struct sigaction ignore {}, old_pipe {};
-  ignore.sa_handler = SIG_IGN;
-  sigemptyset(&ignore.sa_mask);
-  sigaction(SIGPIPE, &ignore, &old_pipe);
-
-  std::ofstream append(csv, std::ios::app);
-  const pid_t parent = ::getpid();
-  const auto started = Clock::now();
-  auto last_progress = Clock::now();
-  std::map<pid_t, Worker> workers;
-  std::size_t next = 0;
-
-  auto progress = [&](const ResultRow* row, bool force) {
-    if (!force && o.progress_interval_s > 0 && seconds_since(last_progress) < o.progress_interval_s) return;
-    last_progress = Clock::now();
-    const double elapsed = seconds_since(started);
-    const std::size_t left = todo.size() - summary.ran;
-    const double eta = summary.ran ? elapsed / summary.ran * left : NAN;
-    log << tag << ": " << summary.already_done + summary.ran << "/" << runs.size() << " done, "
-        << summary.failed << " failed (no certified plan), elapsed " << clock_text(elapsed) << ", left ~" << clock_text(eta);
-    if (row) {
-      log << "  [" << row->run_id << " " << row->status;
-      if (row->served) log << ", served " << *row->served << "/" << row->devices;
-      char t[32];
-      std::snprintf(t, sizeof t, ", %.1f s]", row->wall_s);
-      log << t;
-    }
-    log << "\n";
-    log.flush();
-  };
-
-  auto launch = [&](const RunSpec& run) {
-    const fs::path run_dir = dir / "runs" / run.id;
-    fs::create_directories(run_dir);
-    log.flush();
-    std::fflush(stdout);
-    std::fflush(stderr);
-    const pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-    if (pid == 0) {
-      // ---- the worker ----
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // the sweep killed (even -9): its workers go too
-      if (::getppid() != parent) ::_exit(111);
-      signal(SIGINT, SIG_DFL);
-      signal(SIGTERM, SIG_DFL);
-      signal(SIGHUP, SIG_DFL);
-      signal(SIGPIPE, SIG_DFL);
-      const int out = ::open((run_dir / "worker.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (out >= 0) {
-        ::dup2(out, 1);
-        ::dup2(out, 2);
-        ::close(out);
-      }
-      int code = 0;
-      try {
-        (void)execute_run(e, run, run_dir.string());
-      } catch (const IoError& error) {
-        // A file could not be written (disk full...): no result, so the run is redone next
-        // time instead of being recorded as a permanent "error".
-        std::fprintf(stderr, "error: %s\n", error.what());
-        code = kWorkerIoError;
-      } catch (const std::exception& error) {
-        // Unexpected (e.g. the disk is full): still leave a row, with the reason.
-        std::fprintf(stderr, "error: %s\n", error.what());
-        try {
-          ResultRow row = base_row(e, run);
-          row.status = "error";
-          row.message = error.what();
-          write_file_atomic((run_dir / "result.json").string(), result_to_json_text(row), true);
-        } catch (...) {
-          code = 3;
-        }
-      }
-      std::fflush(stdout);
-      std::fflush(stderr);
-      ::_exit(code);
-    }
-    workers[pid] = Worker{run, Clock::now(), false};
-  };
-
-  auto finish = [&](pid_t pid, int status) {
-    const auto it = workers.find(pid);
-    if (it == workers.end()) return;
-    Worker w = it->second;
-    workers.erase(it);
-    if (g_stop_signal) return;  // stopping: whatever it left is redone next time
-    const fs::path run_dir = dir / "runs" / w.run.id;
-    const fs::path result = run_dir / "result.json";
-    ResultRow row;
-    bool have = false;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerIoError) {
-      ++summary.io_errors;
-      ++summary.ran;
-      log << tag << ": " << w.run.id << ": could not write its files (see " << (run_dir / "worker.log").string()
-          << "); not recorded, redone next time\n";
-      return;
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(result, ec)) {
-      try {
-        row = result_from_json_text(json_io::read_text_file(result.string()), result.string());
-        have = true;
-      } catch (const InputError&) {
-      }
-    }
-    if (!have) {
-      std::string why;
-      if (w.timed_out)
-        why = "killed after solver.kill_after_s = " + json_io::number_text(e.kill_after_s) + " s";
-      else if (WIFSIGNALED(status))
-        why = std::string("the worker died of signal ") + std::to_string(WTERMSIG(status)) + " (" +
-              strsignal(WTERMSIG(status)) + "); see worker.log";
-      else
-        why = "the worker exited with code " + std::to_string(WEXITSTATUS(status)) + " without a result; see worker.log";
-      row = failed_row(e, w.run, run_dir.string(), w.timed_out ? "killed-timeout" : "crashed", why,
-                       seconds_since(w.started));
-      write_file_atomic(result.string(), result_to_json_text(row), true);
-    }
-    append << result_csv_line(row) << "\n";
-    append.flush();
-    ++summary.ran;
-    if (!row.certified) ++summary.failed;
-    progress(&row, summary.ran == todo.size());
-  };
-
-  while (!g_stop_signal && (next < todo.size() || !workers.empty())) {
-    while (!g_stop_signal && workers.size() < static_cast<std::size_t>(o.jobs) && next < todo.size())
-      launch(todo[next++]);
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      finish(pid, status);
-      continue;
-    }
-    if (pid < 0 && errno != EINTR && errno != ECHILD) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    if (e.kill_after_s > 0)
-      for (auto& [wpid, w] : workers)
-        if (!w.timed_out && seconds_since(w.started) > e.kill_after_s) {
-          w.timed_out = true;
-          ::kill(wpid, SIGKILL);
-        }
-    if (o.progress_interval_s > 0 && seconds_since(last_progress) >= o.progress_interval_s) progress(nullptr, true);
-    struct timespec pause {0, 20 * 1000 * 1000};
-    ::nanosleep(&pause, nullptr);
+  double elapsed = 0;
+  {
+    const StopSignals signals;
+    WorkerPool pool(e, o, dir, todo, runs.size(), tag, summary, log);
+    pool.run_all();
+    elapsed = pool.elapsed();
   }
-
-  if (g_stop_signal) {
-    summary.interrupted = true;
-    log << tag << ": stopped by signal " << g_stop_signal << "; stopping " << workers.size()
-        << " running worker(s); their runs are redone next time\n";
-    for (const auto& entry : workers) ::kill(entry.first, SIGKILL);
-    for (const auto& entry : workers) {
-      int status = 0;
-      while (::waitpid(entry.first, &status, 0) < 0 && errno == EINTR) {
-      }
-    }
-    workers.clear();
-  }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  sigaction(SIGHUP, &old_hup, nullptr);
-  sigaction(SIGPIPE, &old_pipe, nullptr);
-
-  append.close();
   // The final table, in run order, from the result files themselves.
   std::vector<ResultRow> rows = scan_results(o.dir);
   sort_results(e, rows);
   write_file_atomic(csv.string(), results_to_csv(rows));
   log << tag << ": " << (summary.interrupted ? "interrupted" : "finished") << ": ran " << summary.ran << " ("
-      << summary.failed << " without a certified plan) in " << clock_text(seconds_since(started)) << "; "
-      << csv.string() << " has " << rows.size() << " runs\n";
+      << summary.failed << " without a certified plan) in " << clock_text(elapsed) << "; " << csv.string() << " has "
+      << rows.size() << " runs\n";
   return summary;
 }
 
