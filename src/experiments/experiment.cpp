@@ -128,20 +128,10 @@ std::string make_run_id(const std::string& x, const std::string& curve, Method m
   return id;
 }
 
-Experiment experiment_from_json_text(const std::string& text, const std::string& source) {
-  const Json root = json_io::parse_json_text(text, source);
-  FieldReader r;
-  Experiment e;
-  e.source_text = text;
-  if (!root.is_object()) {
-    r.add("", "an experiment file must be a JSON object, got " + describe_value(root));
-    throw InputError(r.listed_problems());
-  }
-  check_known_keys(r, root, "",
-                   {"format", "figure", "title", "preset", "set", "x", "curves", "methods", "duplex", "objective",
-                    "seeds", "solver", "plot"});
-  r.check_format(root, kFormat);
+namespace {
 
+// figure, title, preset and the generator overrides of every run.
+void read_header(FieldReader& r, const Json& root, Experiment& e) {
   if (auto figure = r.string_member(root, "", "figure", true)) {
     e.figure = *figure;
     if (e.figure.empty() || sanitize_id_part(e.figure) != e.figure || e.figure.find('=') != std::string::npos)
@@ -159,8 +149,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     }
   }
   if (const Json* set = r.member(root, "", "set", false)) e.set = read_key_values(r, *set, "set");
+}
 
-  // ---- x axis ----
+// The x axis: a generator key and its values (none: one point).
+void read_x_axis(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* x = r.member(root, "", "x", false)) {
     if (r.expect_object(*x, "x")) {
       check_known_keys(r, *x, "x", {"param", "values", "label", "scale"});
@@ -198,8 +190,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     e.x_values.clear();
     e.x_texts.assign(1, "");
   }
+}
 
-  // ---- curves ----
+// The curves, each with its generator and solver overrides (none: one unnamed curve).
+void read_curves(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* curves = r.member(root, "", "curves", false)) {
     if (r.expect_array(*curves, "curves")) {
       if (curves->empty()) r.add("curves", "must list at least one curve (or leave \"curves\" out)");
@@ -235,8 +229,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
   } else {
     e.curves.push_back({});  // one unnamed curve
   }
+}
 
-  // ---- methods, duplex, objective ----
+// The methods, at least one, no duplicates.
+void read_methods(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* methods = r.member(root, "", "methods", true)) {
     if (r.expect_array(*methods, "methods")) {
       if (methods->empty()) r.add("methods", "must list at least one method (sca, fixed-trajectory, fixed-resources)");
@@ -256,6 +252,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
       }
     }
   }
+}
+
+// The duplex modes, at least one, no duplicates.
+void read_duplexes(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* duplex = r.member(root, "", "duplex", true)) {
     if (r.expect_array(*duplex, "duplex")) {
       if (duplex->empty()) r.add("duplex", "must list at least one of \"fd\", \"hd\"");
@@ -275,6 +275,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
       }
     }
   }
+}
+
+// The objective (default max-served).
+void read_objective(FieldReader& r, const Json& root, Experiment& e) {
   if (auto objective = r.string_member(root, "", "objective", false)) {
     if (*objective == "max-served")
       e.objective = Objective::MaxServed;
@@ -283,8 +287,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     else
       r.add("objective", "must be \"max-served\" or \"max-throughput\", got " + Json(*objective).dump());
   }
+}
 
-  // ---- seeds ----
+// The seeds: a count N (1..N) or a list (default 1..20).
+void read_seeds(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* seeds = r.member(root, "", "seeds", false)) {
     if (seeds->is_array()) {
       if (seeds->empty()) r.add("seeds", "must list at least one seed");
@@ -313,8 +319,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
   } else {
     set_seed_count(e, 20);
   }
+}
 
-  // ---- solver ----
+// The solver settings of every run.
+void read_solver(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* solver = r.member(root, "", "solver", false)) {
     if (r.expect_object(*solver, "solver")) {
       check_known_keys(r, *solver, "solver", {"time_limit_s", "kill_after_s", "set"});
@@ -334,8 +342,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
         r.add("solver.set.time_limit_s", "use solver.time_limit_s");
     }
   }
+}
 
-  // ---- plot (read by scripts/plot_sweep.py; checked here so that a typo shows early) ----
+// The "plot" object (read by scripts/plot_sweep.py; checked here so that a typo shows early).
+void read_plot(FieldReader& r, const Json& root, Experiment& e) {
   e.plot_json = "{}";
   if (const Json* plot = r.member(root, "", "plot", false)) {
     if (r.expect_object(*plot, "plot")) {
@@ -363,7 +373,32 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
       e.plot_json = plot->dump();
     }
   }
+}
 
+}  // namespace
+
+Experiment experiment_from_json_text(const std::string& text, const std::string& source) {
+  const Json root = json_io::parse_json_text(text, source);
+  FieldReader r;
+  Experiment e;
+  e.source_text = text;
+  if (!root.is_object()) {
+    r.add("", "an experiment file must be a JSON object, got " + describe_value(root));
+    throw InputError(r.listed_problems());
+  }
+  check_known_keys(r, root, "",
+                   {"format", "figure", "title", "preset", "set", "x", "curves", "methods", "duplex", "objective",
+                    "seeds", "solver", "plot"});
+  r.check_format(root, kFormat);
+  read_header(r, root, e);
+  read_x_axis(r, root, e);
+  read_curves(r, root, e);
+  read_methods(r, root, e);
+  read_duplexes(r, root, e);
+  read_objective(r, root, e);
+  read_seeds(r, root, e);
+  read_solver(r, root, e);
+  read_plot(r, root, e);
   if (r.has_problems()) throw InputError(r.listed_problems());
   return e;
 }
