@@ -12,20 +12,7 @@ namespace uavrelay {
 // Euler-Mascheroni constant; e^-gamma is the planning gain of Lemma 1.
 constexpr double kEulerGamma = 0.57721566490153286;
 
-// Slot windows of one device, 1-based inclusive; an empty window has first > last.
-struct Windows {
-  int uplink_first = 1, uplink_last = 0;
-  int downlink_first = 1, downlink_last = 0;
-  bool in_uplink(int slot) const { return slot >= uplink_first && slot <= uplink_last; }
-  bool in_downlink(int slot) const { return slot >= downlink_first && slot <= downlink_last; }
-  int uplink_length() const { return uplink_last >= uplink_first ? uplink_last - uplink_first + 1 : 0; }
-  int downlink_length() const { return downlink_last >= downlink_first ? downlink_last - downlink_first + 1 : 0; }
-};
-
-// Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (docs/MODEL.md "Windows").
-Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex);
-// Last uplink slot over all devices, e_max.
-int last_uplink_slot(const Scenario& scenario);
+// The windows of a device (Windows, device_windows) are part of the model: plan.hpp.
 
 // H^2 + |q - w|^2 (m^2): squared UAV-to-ground distance, paper (2).
 double squared_link_distance(double altitude_m, Vec2 uav, Vec2 ground);

@@ -16,6 +16,21 @@ const char* to_string(Objective objective);  // "max-served", "max-throughput"
 Duplex duplex_from_string(const std::string& text);        // throws InputError
 Objective objective_from_string(const std::string& text);  // throws InputError
 
+// Slot windows of one device, 1-based inclusive; an empty window has first > last.
+struct Windows {
+  int uplink_first = 1, uplink_last = 0;
+  int downlink_first = 1, downlink_last = 0;
+  bool in_uplink(int slot) const { return slot >= uplink_first && slot <= uplink_last; }
+  bool in_downlink(int slot) const { return slot >= downlink_first && slot <= downlink_last; }
+  int uplink_length() const { return uplink_last >= uplink_first ? uplink_last - uplink_first + 1 : 0; }
+  int downlink_length() const { return downlink_last >= downlink_first ? downlink_last - downlink_first + 1 : 0; }
+};
+
+// Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (docs/MODEL.md "Windows").
+Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex);
+// Last uplink slot over all devices, e_max.
+int last_uplink_slot(const Scenario& scenario);
+
 struct DevicePlan {
   std::string id;
   bool served = false;                    // the plan's claim; the evaluator decides

@@ -66,6 +66,24 @@ void check_series(const std::string& path, const std::vector<double>& values, in
 
 }  // namespace
 
+int last_uplink_slot(const Scenario& scenario) {
+  int last = 0;
+  for (const auto& device : scenario.devices) last = std::max(last, device.end_slot);
+  return last;
+}
+
+Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex) {
+  const Device& device = scenario.devices[device_index];
+  Windows windows;
+  windows.uplink_first = device.start_slot;
+  windows.uplink_last = device.end_slot;
+  // Decode-and-forward: FD relays k's data once it has been received whole (after e_k);
+  // HD first collects from every device, then relays (after e_max, paper Section IV).
+  windows.downlink_first = (duplex == Duplex::FD ? device.end_slot : last_uplink_slot(scenario)) + 1;
+  windows.downlink_last = scenario.slots;  // empty (first > last) when the first is N + 1
+  return windows;
+}
+
 std::vector<Vec2> straight_line(const Scenario& scenario) {
   const int slots = scenario.slots;
   std::vector<Vec2> line(std::max(slots, 0));
