@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "commands.hpp"
 #include "uavrelay/scenario.hpp"
@@ -40,6 +41,10 @@ int run_guarded(const std::function<int()>& body, const FlagNames& flags) {
     }
     if (e.problems().empty()) std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory: the problem is too large for this machine (fewer slots or devices, "
+                 "or more memory)\n";
+    return kExitSolverFailed;
   } catch (const IoError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitIoError;
