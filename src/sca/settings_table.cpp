@@ -184,6 +184,14 @@ std::string ipopt_options_rule(const std::string& value) {
   return "";
 }
 
+// One row per Settings field, in the order --list-settings prints them. A new field is one row:
+//   real("ipm_tolerance", &Settings::ipm_tolerance, open_range(0, 1e-3), "what it is"),
+//   integer("ipm_max_iterations", &Settings::ipm_max_iterations, at_least(1), "..."),
+//   flag("some_switch", &Settings::some_switch, "..."),
+//   choice("some_text", &Settings::some_text, {"a", "b"}, "..."),
+//   enumeration("backend", &Settings::backend, {Backend::Ipm, Backend::Ipopt}, backend_from_string, "..."),
+// (an enumeration needs to_string(E) and E from_string(text), which throws InputError).
+// Rules between fields go at the end of Settings::validate below.
 const std::vector<Record>& settings_records() {
   static const std::vector<Record> table = {
       // ---- the problem ----
