@@ -103,6 +103,27 @@ TEST(Floor, IsCertifiedAndAtLeastTheEqualSharePlan) {
   }
 }
 
+// For fixed-resources the floor keeps to the benchmark's resources: every served device gets
+// a1 = a2 = 1/K, p1 = P_k, p2 = P_U/K in its windows, the others nothing.
+TEST(Floor, FixedResourcesFloorUsesTheBenchmarkShares) {
+  const Scenario s = huge_power_scenario();
+  const sca::FloorPlan floor = sca::straight_line_floor(s, Duplex::FD, 1e9, /*per_slot=*/false);
+  ASSERT_TRUE(floor.ok);
+  const double share = 1.0 / s.num_devices();
+  for (int k = 0; k < s.num_devices(); ++k) {
+    const DevicePlan& d = floor.plan.devices[k];
+    const Windows w = device_windows(s, k, Duplex::FD);
+    for (int n = 1; n <= s.slots; ++n) {
+      const bool up = d.served && w.in_uplink(n), down = d.served && w.in_downlink(n);
+      EXPECT_EQ(d.uplink_bandwidth[n - 1], up ? share : 0.0);
+      EXPECT_EQ(d.uplink_power_w[n - 1], up ? s.devices[k].power_w : 0.0);
+      EXPECT_EQ(d.downlink_bandwidth[n - 1], down ? share : 0.0);
+      EXPECT_EQ(d.downlink_power_w[n - 1], down ? s.uav_power_w * share : 0.0);
+    }
+  }
+  expect_at_least_floor(s, Method::FixedResources, Duplex::FD, 8);
+}
+
 // A small cache: the floor drops devices until the cache bound holds, and is still certified.
 TEST(Floor, SmallCacheStillCertified) {
   Scenario s = paper_scenario(20, 1);

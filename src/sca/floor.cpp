@@ -141,12 +141,13 @@ FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Win
 
 }  // namespace
 
-FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex, double extra_seconds) {
+FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex, double extra_seconds, bool per_slot) {
   std::vector<Windows> windows;
   for (int k = 0; k < scenario.num_devices(); ++k) windows.push_back(device_windows(scenario, k, duplex));
   FloorPlan best = floor_for_rule(scenario, duplex, windows, ShareRule::OneOverK, extra_seconds);
-  FloorPlan per_slot = floor_for_rule(scenario, duplex, windows, ShareRule::PerSlot, extra_seconds);
-  if (per_slot.ok && better(per_slot, best)) best = std::move(per_slot);
+  if (!per_slot) return best;
+  FloorPlan shared = floor_for_rule(scenario, duplex, windows, ShareRule::PerSlot, extra_seconds);
+  if (shared.ok && better(shared, best)) best = std::move(shared);
   return best;
 }
 

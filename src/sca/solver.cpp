@@ -658,7 +658,8 @@ void keep_above_floor(const Scenario& scenario, const Settings& settings, Certif
   // Within a time limit, the per-slot refinement gets what is left (the 1/K floor always runs).
   const double left = settings.time_limit_s > 0 ? std::max(0.0, settings.time_limit_s - elapsed_s)
                                                 : std::numeric_limits<double>::infinity();
-  FloorPlan floor = straight_line_floor(scenario, settings.duplex, left);
+  // fixed-resources (BFD2/BHD2) plans give every served device 1/K: only that rule is one.
+  FloorPlan floor = straight_line_floor(scenario, settings.duplex, left, settings.method != Method::FixedResources);
   if (!floor.ok || (served.ok && floor.evaluation.served <= served.evaluation.served)) return;
   notes << "the " << to_string(settings.method) << " plan "
         << (served.ok ? "served " + std::to_string(served.evaluation.served) : std::string("was not certified"))
