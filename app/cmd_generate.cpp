@@ -80,7 +80,8 @@ void register_generate(CLI::App& app, int& exit_code) {
   sub->add_option("--set", options->settings, "override key=value (repeatable; see --list)");
   sub->add_option("-o,--output", options->output, "scenario file to write (default: stdout)");
   sub->add_flag("--list", options->list, "list the presets and the --set keys");
-  sub->callback([options, &exit_code] { exit_code = run_guarded([options] { return run_generate(*options); }); });
+  sub->callback([options, &exit_code] { exit_code = run_guarded([options] { return run_generate(*options); },
+                                                  {{"preset", "--preset"}, {"set.", "--set "}}); });
 }
 
 }  // namespace uavrelay::cli

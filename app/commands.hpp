@@ -35,7 +35,8 @@ void refuse_output_onto_input(const std::string& flag, const std::string& output
 // Runs `body`, turning uavrelay::InputError into messages on stderr and kExitBadInput,
 // uavrelay::IoError into kExitIoError, anything else into kExitSolverFailed. Every subcommand wraps its work in it.
 // `flags` maps the library's field keys to this command's flags ({"jobs", "--jobs"}): the
-// library never names a flag, so a problem at "jobs" (or inside it) is printed as "--jobs".
+// library never names a flag, so a problem at "jobs" (or inside it) is printed as "--jobs";
+// a key ending in '.' maps a prefix ({"set.", "--set "}: "set.K" is printed as "--set K").
 using FlagNames = std::vector<std::pair<std::string, std::string>>;
 int run_guarded(const std::function<int()>& body, const FlagNames& flags = {});
 

@@ -22,10 +22,12 @@ namespace {
 
 // The problem's path with a library key replaced by its flag ("shard" -> "--shard").
 std::string flag_path(const std::string& path, const FlagNames& flags) {
-  for (const auto& [key, flag] : flags)
-    if (path.compare(0, key.size(), key) == 0 &&
-        (path.size() == key.size() || path[key.size()] == '.' || path[key.size()] == '['))
+  for (const auto& [key, flag] : flags) {
+    if (path.compare(0, key.size(), key) != 0) continue;
+    // A key ending in '.' is a plain prefix ("set." -> "--set "), else a whole field.
+    if (key.back() == '.' || path.size() == key.size() || path[key.size()] == '.' || path[key.size()] == '[')
       return flag + path.substr(key.size());
+  }
   return path;
 }
 

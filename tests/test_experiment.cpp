@@ -227,10 +227,10 @@ TEST(Experiment, CheckNamesTheFieldThatSetABadGeneratorOrSolverKey) {
     return text;
   };
   EXPECT_EQ(check("seeds", "3"), "");
-  EXPECT_NE(check("curves", R"([{"name": "a", "set": {"bogus": 1}}])").find("curves[0].set.bogus: --set bogus: unknown key"),
+  EXPECT_NE(check("curves", R"([{"name": "a", "set": {"bogus": 1}}])").find("curves[0].set.bogus: unknown key"),
             std::string::npos);
   EXPECT_NE(check("set", R"({"end_max": 500})").find("set.end_max:"), std::string::npos);
-  EXPECT_NE(check("x", R"({"param": "data_max_mbit", "values": [50, -1]})").find("x.values[1]: --set data_max_mbit:"),
+  EXPECT_NE(check("x", R"({"param": "data_max_mbit", "values": [50, -1]})").find("x.values[1]: must be > 0"),
             std::string::npos);
   EXPECT_NE(check("solver", R"({"set": {"bogus_setting": 1}})").find("solver.set.bogus_setting:"), std::string::npos);
   EXPECT_NE(check("solver", R"({"set": {"max_iterations": 0}})").find("max_iterations: must be >= 1"), std::string::npos);

@@ -299,20 +299,20 @@ TEST(Generator, LaterSettingOfTheSameKeyWins) {
 }
 
 TEST(Generator, BadRequestsNameTheKey) {
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"bogus", "1"}}), "--set bogus", "unknown key"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"K", "abc"}}), "--set K", "got \"abc\""));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"K", "0"}}), "--set K", "whole number"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"K", "2.5"}}), "--set K", "whole number"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"N", "1"}}), "--set N"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"slot_s", "-1"}}), "--set slot_s", "> 0"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"cache_mbit", "-1"}}), "--set cache_mbit", ">= 0"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"noise_dbm", "nan"}}), "--set noise_dbm", "finite"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"area", ""}}), "--set area"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"name", ""}}), "--set name"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"end_max", "80"}}), "--set end_max", "<= N (70)"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"data_max_mbit", "5"}}), "--set data_max_mbit",
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"bogus", "1"}}), "set.bogus", "unknown key"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"K", "abc"}}), "set.K", "got \"abc\""));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"K", "0"}}), "set.K", "whole number"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"K", "2.5"}}), "set.K", "whole number"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"N", "1"}}), "set.N"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"slot_s", "-1"}}), "set.slot_s", "> 0"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"cache_mbit", "-1"}}), "set.cache_mbit", ">= 0"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"noise_dbm", "nan"}}), "set.noise_dbm", "finite"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"area", ""}}), "set.area"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"name", ""}}), "set.name"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"end_max", "80"}}), "set.end_max", "<= N (70)"));
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"data_max_mbit", "5"}}), "set.data_max_mbit",
                           ">= data_min_mbit (10)"));
-  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"start_max", "60"}}), "--set start_max",
+  EXPECT_TRUE(has_problem(problems_of_request("paper-default", {{"start_max", "60"}}), "set.start_max",
                           "<= end_max (50)"));
   // Every bad setting is reported, not just the first.
   const auto problems = problems_of_request("paper-default", {{"bogus", "1"}, {"K", "x"}, {"N", "y"}});
@@ -322,7 +322,7 @@ TEST(Generator, BadRequestsNameTheKey) {
 TEST(Generator, UnknownPresetIsNamed) {
   const auto problems = problems_of_request("fig99", {});
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].path, "--preset");
+  EXPECT_EQ(problems[0].path, "preset");
   EXPECT_NE(problems[0].message.find("fig99"), std::string::npos);
   EXPECT_NE(problems[0].message.find("paper-default"), std::string::npos);
 }

@@ -127,6 +127,7 @@ struct GeneratorRequest {
   std::uint64_t seed = 1;
   std::vector<std::pair<std::string, std::string>> overrides;
 };
+// Throws InputError naming the request's field: "preset", or "set.<key>" for an override.
 Scenario generate_scenario(const GeneratorRequest& request);
 std::vector<std::string> generator_presets();
 // Every key --set accepts, with a one-line meaning each.

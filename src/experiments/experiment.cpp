@@ -158,7 +158,7 @@ void read_x_axis(FieldReader& r, const Json& root, Experiment& e) {
       check_known_keys(r, *x, "x", {"param", "values", "label", "scale"});
       if (auto param = r.string_member(*x, "x", "param", true)) {
         e.x_param = *param;
-        if (e.x_param.empty()) r.add("x.param", "must be a generator key (uavrelay generate --list), got \"\"");
+        if (e.x_param.empty()) r.add("x.param", "must be a generator key (docs/FILES.md), got \"\"");
       }
       if (const Json* values = r.member(*x, "x", "values", true)) {
         if (r.expect_array(*values, "x.values")) {
@@ -521,7 +521,7 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
       } catch (const InputError& error) {
         for (const auto& p : error.problems()) {
           std::string where;
-          const std::string prefix = "--set ";
+          const std::string prefix = "set.";
           if (p.path.rfind(prefix, 0) == 0) {
             const std::string key = p.path.substr(prefix.size());
             if (key == e.x_param)
@@ -531,10 +531,13 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
             else if (has_key(e.set, key))
               where = member_path("set", key);
           }
+          InputProblem problem = p;
           if (where.empty())
             where = "preset " + e.preset + (e.x_param.empty() ? "" : ", x = " + e.x_texts[xi]) +
                     (e.curves[ci].name.empty() ? "" : ", curve " + e.curves[ci].name);
-          add_prefixed(problems, {p}, where);
+          else
+            problem.path.clear();  // `where` names the same key, as the file spells it
+          add_prefixed(problems, {problem}, where);
         }
       }
     }

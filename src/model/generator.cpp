@@ -207,7 +207,7 @@ std::string apply_override(GeneratorParams& params, const KeySpec& spec, const s
 // Ranges that cannot all be drawn from, named by the key to change.
 void check_ranges(const GeneratorParams& p, std::vector<InputProblem>& problems) {
   auto require = [&problems](bool ok, const std::string& key, const std::string& message) {
-    if (!ok) problems.push_back({"--set " + key, message});
+    if (!ok) problems.push_back({"set." + key, message});
   };
   require(p.data_min_mbit <= p.data_max_mbit, "data_max_mbit",
           "must be >= data_min_mbit (" + number_text(p.data_min_mbit) + "), got " + number_text(p.data_max_mbit));
@@ -270,7 +270,7 @@ Scenario generate_scenario(const GeneratorRequest& request) {
   if (!preset) {
     std::string known;
     for (const auto& name : generator_presets()) known += (known.empty() ? "" : ", ") + name;
-    throw InputError({{"--preset", "unknown preset " + Json(request.preset).dump() + "; known: " + known}});
+    throw InputError({{"preset", "unknown preset " + Json(request.preset).dump() + "; known: " + known}});
   }
 
   GeneratorParams p;
@@ -282,11 +282,13 @@ Scenario generate_scenario(const GeneratorRequest& request) {
     for (const KeySpec& candidate : key_specs())
       if (key == candidate.key) spec = &candidate;
     if (!spec) {
-      problems.push_back({"--set " + key, "unknown key (uavrelay generate --list shows the keys)"});
+      std::string known;
+      for (const KeySpec& candidate : key_specs()) known += (known.empty() ? "" : ", ") + std::string(candidate.key);
+      problems.push_back({"set." + key, "unknown key; known: " + known});
       continue;
     }
     const std::string error = apply_override(p, *spec, value);
-    if (!error.empty()) problems.push_back({"--set " + key, error});
+    if (!error.empty()) problems.push_back({"set." + key, error});
     overrides[key] = value;  // as given: the provenance reproduces the request
   }
   if (problems.empty()) check_ranges(p, problems);
