@@ -80,6 +80,18 @@ TEST(SettingsTable, ApplySettingNamesTheKey) {
   EXPECT_THROW(apply_setting(s, "warm_start", "maybe"), InputError);
 }
 
+// Ipopt itself checks the names and values of ipopt_options, once, before any solve.
+TEST(SettingsTable, IpoptOptionsAreCheckedByIpopt) {
+  Settings s;
+  s.ipopt_options = "mu_init=1e-2,max_soc=0,mu_strategy=adaptive,tol=1";
+  EXPECT_TRUE(s.validate().empty()) << s.validate().front();
+  s.ipopt_options = "mu_init=1e-2,no_such_option=3";
+  ASSERT_EQ(s.validate().size(), 1u);
+  EXPECT_EQ(s.validate()[0].rfind("ipopt_options: Ipopt rejects \"no_such_option=3\"", 0), 0u) << s.validate()[0];
+  s.ipopt_options = "mu_strategy=sideways";
+  EXPECT_EQ(s.validate().size(), 1u);
+}
+
 TEST(SettingsTable, ListTextHasOneLinePerSetting) {
   const std::string text = settings_list_text();
   std::size_t lines = 0;

@@ -101,7 +101,7 @@ struct Settings {
   double ipopt_max_hessian_perturbation = 1e-2;
   // Extra Ipopt options, "name=value,name=value" (a whole number is set as an integer, another
   // number as a real, anything else as a string), for experiments. Recorded in provenance
-  // like every setting. An option Ipopt does not know fails every subproblem, with the reason.
+  // like every setting. Settings::validate has Ipopt check every name and value.
   std::string ipopt_options;
 
   // Every problem found, as "field: message" (empty = valid).

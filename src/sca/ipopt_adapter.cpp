@@ -368,4 +368,36 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
   return failed;
 }
 
+std::string ipopt_options_problem(const std::string& options) {
+  try {
+    // No console journal: an unknown option is reported here, once, not printed by Ipopt.
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(/*create_console_out=*/false);
+    auto& opt = *app->Options();
+    std::size_t pos = 0;
+    while (pos < options.size()) {
+      std::size_t comma = options.find(',', pos);
+      if (comma == std::string::npos) comma = options.size();
+      const std::string item = options.substr(pos, comma - pos);
+      pos = comma + 1;
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos) continue;  // the syntax is checked by the caller
+      const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+      bool accepted = false;
+      if (const auto whole = detail::parse_whole(value))
+        accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
+                   opt.SetNumericValue(name, static_cast<double>(*whole));
+      else if (const auto real = detail::parse_real(value))
+        accepted = opt.SetNumericValue(name, *real);
+      else
+        accepted = opt.SetStringValue(name, value);
+      if (!accepted) return "Ipopt rejects \"" + item + "\" (an unknown option, or a value of the wrong type or range)";
+    }
+  } catch (const std::exception& e) {
+    return std::string("Ipopt could not check the options: ") + e.what();
+  } catch (...) {
+    return "Ipopt could not check the options";
+  }
+  return "";
+}
+
 }  // namespace uavrelay::sca

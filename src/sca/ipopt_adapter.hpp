@@ -44,6 +44,10 @@ struct SubproblemSolution {
 SubproblemSolution solve_subproblem(const ConvexSubproblem& subproblem, const IpoptOptions& options,
                                     const PrimalDual* warm = nullptr);
 
+// "" when Ipopt accepts every option of `options` ("name=value,..." as Settings::ipopt_options),
+// else which one it rejects. Checked silently (no console output), once, by Settings::validate.
+std::string ipopt_options_problem(const std::string& options);
+
 // The exact Lagrangian-Hessian and Jacobian sparsity of a subproblem (row, col) with duplicates
 // merged, as the adapter gives them to Ipopt; exposed for the derivative tests.
 struct SparseStructure {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/text_number.hpp"
+#include "sca/ipopt_adapter.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay {
@@ -181,7 +182,7 @@ std::string ipopt_options_rule(const std::string& value) {
       return "expected name=value,name=value (Ipopt options), got \"" + item + "\" in \"" + value + "\"";
     pos = comma + 1;
   }
-  return "";
+  return sca::ipopt_options_problem(value);  // names and values, checked by Ipopt itself
 }
 
 // One row per Settings field, in the order --list-settings prints them. A new field is one row:
