@@ -50,10 +50,11 @@ target_include_directories(uavrelay
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
-# Ipopt, CBC and SuiteSparse are private dependencies: no public header includes them.
+# Ipopt, CBC, SuiteSparse and nlohmann_json are private dependencies: no public header
+# includes them.
 target_include_directories(uavrelay SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
-target_link_libraries(uavrelay PUBLIC nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::IPOPT PkgConfig::CBC ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
+target_link_libraries(uavrelay PUBLIC Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CBC ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
 # The Python extension is a shared object that links the library in.
 if(UAVRELAY_BUILD_PYTHON)
   set_target_properties(uavrelay PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -65,7 +66,7 @@ add_executable(uavrelay_cli ${UAVRELAY_APP_SOURCES})
 set_target_properties(uavrelay_cli PROPERTIES OUTPUT_NAME uavrelay RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(uavrelay_cli PRIVATE -Wall -Wextra)
 target_link_libraries(uavrelay_cli PRIVATE uavrelay)
-target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11)
+target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(UAVRELAY_BUILD_PYTHON)
   if(NOT pybind11_FOUND)

@@ -1,18 +1,55 @@
 // uavrelay command line: parse, dispatch to a subcommand, return its exit code.
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "commands.hpp"
 #include "uavrelay/scenario.hpp"
 
 namespace uavrelay::cli {
 
-int run_guarded(const std::function<int()>& body) {
+void refuse_output_onto_input(const std::string& flag, const std::string& output,
+                              const std::vector<std::string>& inputs) {
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (!output.empty() && !input.empty() && std::filesystem::equivalent(output, input, ec) && !ec)
+      throw uavrelay::InputError({{flag, "\"" + output + "\" is an input file (" + input + "); it would be overwritten"}});
+  }
+}
+
+namespace {
+
+// The problem's path with a library key replaced by its flag ("shard" -> "--shard").
+std::string flag_path(const std::string& path, const FlagNames& flags) {
+  for (const auto& [key, flag] : flags) {
+    if (path.compare(0, key.size(), key) != 0) continue;
+    // A key ending in '.' is a plain prefix ("set." -> "--set "), else a whole field.
+    if (key.back() == '.' || path.size() == key.size() || path[key.size()] == '.' || path[key.size()] == '[')
+      return flag + path.substr(key.size());
+  }
+  return path;
+}
+
+}  // namespace
+
+int run_guarded(const std::function<int()>& body, const FlagNames& flags) {
   try {
     return body();
   } catch (const InputError& e) {
-    for (const auto& p : e.problems()) std::cerr << "error: " << p.to_string() << "\n";
+    for (auto p : e.problems()) {
+      p.path = flag_path(p.path, flags);
+      std::cerr << "error: " << p.to_string() << "\n";
+    }
     if (e.problems().empty()) std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory: the problem is too large for this machine (fewer slots or devices, "
+                 "or more memory)\n";
+    return kExitSolverFailed;
+  } catch (const IoError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitIoError;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitSolverFailed;
@@ -41,6 +78,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
+  }
+  // A full disk or a closed pipe shows only here, when the buffers are flushed: a report
+  // that did not reach its reader is a failure, not exit 0.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "error: cannot write to standard output (disk full or pipe closed?)\n");
+    return kExitIoError;
   }
   return exit_code;
 }

@@ -58,7 +58,7 @@ std::vector<InputProblem> problems_of_text(const std::string& text) {
   return problems_of([&] { scenario_from_json_text(text); });
 }
 
-// A valid scenario: MODEL.md defaults, 30 slots, 3 devices.
+// A valid scenario: docs/MODEL.md defaults, 30 slots, 3 devices.
 Scenario valid_scenario() {
   Scenario s = default_scenario(30);
   s.devices.push_back(make_device("d1", {100, 100}, 20, 2, 10));
@@ -487,7 +487,8 @@ TEST(ScenarioJson, WriteAndReadAFile) {
   write_scenario(s, path);
   EXPECT_EQ(file_text(path), scenario_to_json_text(s));
   EXPECT_EQ(read_scenario(path).devices[2].id, "d3");
-  EXPECT_THROW(write_scenario(s, "/nonexistent-dir/x.json"), InputError);
+  // A write that fails is an I/O error, not bad input (issue 12).
+  EXPECT_THROW(write_scenario(s, "/nonexistent-dir/x.json"), IoError);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The rate model of MODEL.md: paper Lemma 1 planning rates, FD with residual
+// The rate model of docs/MODEL.md: paper Lemma 1 planning rates, FD with residual
 // self-interference, HD; the transmission windows; the rates of a whole plan.
 #pragma once
 
@@ -12,20 +12,7 @@ namespace uavrelay {
 // Euler-Mascheroni constant; e^-gamma is the planning gain of Lemma 1.
 constexpr double kEulerGamma = 0.57721566490153286;
 
-// Slot windows of one device, 1-based inclusive; an empty window has first > last.
-struct Windows {
-  int uplink_first = 1, uplink_last = 0;
-  int downlink_first = 1, downlink_last = 0;
-  bool in_uplink(int slot) const { return slot >= uplink_first && slot <= uplink_last; }
-  bool in_downlink(int slot) const { return slot >= downlink_first && slot <= downlink_last; }
-  int uplink_length() const { return uplink_last >= uplink_first ? uplink_last - uplink_first + 1 : 0; }
-  int downlink_length() const { return downlink_last >= downlink_first ? downlink_last - downlink_first + 1 : 0; }
-};
-
-// Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (MODEL.md "Windows").
-Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex);
-// Last uplink slot over all devices, e_max.
-int last_uplink_slot(const Scenario& scenario);
+// The windows of a device (Windows, device_windows) are part of the model: plan.hpp.
 
 // H^2 + |q - w|^2 (m^2): squared UAV-to-ground distance, paper (2).
 double squared_link_distance(double altitude_m, Vec2 uav, Vec2 ground);
@@ -44,7 +31,7 @@ double uplink_noise_plus_interference_w(Duplex duplex, double rsi, double other_
                                         double noise_w);
 
 // Per-slot rates (bit/s) of every device of a plan, [k][n] with n = 0..N-1; zero outside the
-// device's windows (MODEL.md: a rate earns bits only inside its window).
+// device's windows (docs/MODEL.md: a rate earns bits only inside its window).
 struct PlanRates {
   std::vector<std::vector<double>> uplink_bps;
   std::vector<std::vector<double>> downlink_bps;

@@ -1,4 +1,4 @@
-// A plan: trajectory, bandwidth and power of every link in every slot (FORMATS.md).
+// A plan: trajectory, bandwidth and power of every link in every slot (docs/FILES.md).
 #pragma once
 
 #include <string>
@@ -15,6 +15,21 @@ const char* to_string(Duplex duplex);        // "fd", "hd"
 const char* to_string(Objective objective);  // "max-served", "max-throughput"
 Duplex duplex_from_string(const std::string& text);        // throws InputError
 Objective objective_from_string(const std::string& text);  // throws InputError
+
+// Slot windows of one device, 1-based inclusive; an empty window has first > last.
+struct Windows {
+  int uplink_first = 1, uplink_last = 0;
+  int downlink_first = 1, downlink_last = 0;
+  bool in_uplink(int slot) const { return slot >= uplink_first && slot <= uplink_last; }
+  bool in_downlink(int slot) const { return slot >= downlink_first && slot <= downlink_last; }
+  int uplink_length() const { return uplink_last >= uplink_first ? uplink_last - uplink_first + 1 : 0; }
+  int downlink_length() const { return downlink_last >= downlink_first ? downlink_last - downlink_first + 1 : 0; }
+};
+
+// Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (docs/MODEL.md "Windows").
+Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex);
+// Last uplink slot over all devices, e_max.
+int last_uplink_slot(const Scenario& scenario);
 
 struct DevicePlan {
   std::string id;
@@ -47,11 +62,11 @@ struct Plan {
   std::string provenance_json;
 };
 
-// A plan of all zeros on the straight line q_I -> q_F (MODEL.md fixed-trajectory line).
+// A plan of all zeros on the straight line q_I -> q_F (docs/MODEL.md fixed-trajectory line).
 Plan empty_plan(const Scenario& scenario, Duplex duplex);
 // q[n] = q_I + (n-1)/(N-1) (q_F - q_I).
 std::vector<Vec2> straight_line(const Scenario& scenario);
-// The equal shares of MODEL.md on the straight line: inside its windows every device gets
+// The equal shares of docs/MODEL.md on the straight line: inside its windows every device gets
 // a1 = a2 = 1/K, p1 = P_k, p2 = P_U/K; nothing outside them. All devices claimed unserved.
 Plan equal_share_plan(const Scenario& scenario, Duplex duplex);
 
@@ -59,7 +74,7 @@ Plan equal_share_plan(const Scenario& scenario, Duplex duplex);
 // format tag) and throws InputError naming the field.
 void check_plan_shape(const Scenario& scenario, const Plan& plan);
 
-// JSON (FORMATS.md "uavrelay-plan/1"). The readers throw InputError naming the field.
+// JSON (docs/FILES.md "uavrelay-plan/1"). The readers throw InputError naming the field.
 Plan plan_from_json_text(const std::string& text);
 Plan read_plan(const std::string& path);
 std::string plan_to_json_text(const Plan& plan);  // deterministic

@@ -1,4 +1,4 @@
-// A scenario: the plain data of one mission (MODEL.md), SI units inside.
+// A scenario: the plain data of one mission (docs/MODEL.md), SI units inside.
 // One way in: read_scenario / scenario_from_json, generate_scenario and test fixtures all
 // produce this struct, and validate() checks it once.
 #pragma once
@@ -72,14 +72,37 @@ class InputError : public std::runtime_error {
   std::vector<InputProblem> problems_;
 };
 
-// Checks every rule of MODEL.md / FORMATS.md on a scenario and returns every problem found
+// Thrown when an output cannot be written (disk full, no permission, a missing folder): not
+// bad input, and not worth a permanent failure record (a sweep redoes the run next time).
+// `path()` is the file.
+class IoError : public std::runtime_error {
+ public:
+  IoError(std::string path, const std::string& message)
+      : std::runtime_error(path + ": " + message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Size limits of a scenario (docs/FILES.md), checked before anything is allocated per slot:
+// a typo (slots 2e9) gets a clear error instead of an out-of-memory crash. A plan holds
+// 4 K N numbers, so K N <= 2e7 keeps it below 640 MB.
+constexpr int kMaxSlots = 1000000;           // N
+constexpr int kMaxDevices = 100000;          // K
+constexpr double kMaxDeviceSlots = 2e7;      // K * N
+// The smallest data size S_k: 1 bit. The evaluator's served rule has a relative tolerance of
+// 1e-6 on max(S_k, 1 bit); above 1 bit a device that received nothing is never served.
+constexpr double kMinDataBits = 1.0;
+
+// Checks every rule of docs/MODEL.md and docs/FILES.md on a scenario and returns every problem found
 // (empty = valid): finite numbers, slots >= 2, positive sizes, windows inside 1..N,
 // unique ids, reachable end point |q_F - q_I| <= V * slot_s * (N - 1), ...
 std::vector<InputProblem> validate(const Scenario& scenario);
 // validate() and throw InputError if anything is wrong.
 void require_valid(const Scenario& scenario);
 
-// JSON (FORMATS.md "uavrelay-scenario/1"). The readers validate and throw InputError.
+// JSON (docs/FILES.md "uavrelay-scenario/1"). The readers validate and throw InputError.
 Scenario scenario_from_json_text(const std::string& text);
 Scenario read_scenario(const std::string& path);
 // Deterministic text: the same scenario always gives the same bytes.
@@ -94,7 +117,7 @@ double linear_to_db(double linear);
 // Noise over the band when the file gives none: -174 dBm/Hz + 10 log10(B).
 double default_noise_w(double bandwidth_hz);
 
-// ---- Generator (MODEL.md defaults, FIGURES.md presets) ----
+// ---- Generator (docs/MODEL.md defaults, FIGURES.md presets) ----
 // Presets: paper-default, fig3, fig6, fig7, fig8, fig10, fig11 (and fig4, fig5, fig9).
 // `overrides` are key=value settings (see generator_keys()); `seed` drives a fixed engine
 // (mt19937_64 with our own mapping to ranges), so the same inputs give the same scenario on
@@ -104,6 +127,7 @@ struct GeneratorRequest {
   std::uint64_t seed = 1;
   std::vector<std::pair<std::string, std::string>> overrides;
 };
+// Throws InputError naming the request's field: "preset", or "set.<key>" for an override.
 Scenario generate_scenario(const GeneratorRequest& request);
 std::vector<std::string> generator_presets();
 // Every key --set accepts, with a one-line meaning each.

@@ -161,7 +161,7 @@ Scenario generate(const std::string& preset, const py::object& seed, const py::k
   request.seed = seed_value(seed);
   for (const auto& [key, value] : overrides) {
     const std::string name = py::str(key);
-    request.overrides.emplace_back(name, setting_text("--set " + name, value));
+    request.overrides.emplace_back(name, setting_text("set." + name, value));
   }
   return generate_scenario(request);
 }
@@ -247,32 +247,6 @@ py::dict record_dict(const IterationRecord& r) {
   return d;
 }
 
-// The plan's provenance object, as `uavrelay solve` writes it (tool name aside).
-std::string provenance(const Settings& settings, const SolveResult& result) {
-  nlohmann::ordered_json p;
-  p["tool"] = "uavrelay python solve";
-  p["status"] = to_string(result.status);
-  p["message"] = result.message;
-  p["sca_iterations"] = result.sca_iterations;
-  p["ipopt_iterations"] = result.ipopt_iterations;
-  p["min_served"] = result.min_served;
-  nlohmann::ordered_json s;
-  s["duplex"] = to_string(settings.duplex);
-  s["objective"] = to_string(settings.objective);
-  s["method"] = to_string(settings.method);
-  s["max_iterations"] = settings.max_iterations;
-  s["relaxation_iterations"] = settings.relaxation_iterations;
-  s["penalty_initial"] = settings.penalty_initial;
-  s["penalty_growth"] = settings.penalty_growth;
-  s["penalty_max"] = settings.penalty_max;
-  s["served_margin"] = settings.served_margin;
-  s["balanced_product_split"] = settings.balanced_product_split;
-  s["running_sum_cache"] = settings.running_sum_cache;
-  s["warm_start"] = settings.warm_start;
-  s["time_limit_s"] = settings.time_limit_s;
-  p["settings"] = s;
-  return p.dump();
-}
 
 // Ipopt's linear solver (MUMPS) is not thread-safe: solves from several Python threads run
 // one at a time. (Parallel sweeps use processes: `uavrelay sweep --jobs`, multiprocessing.)
@@ -334,7 +308,7 @@ SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const 
   if (raised) std::rethrow_exception(raised);
   if (has_certified_plan(result.status)) {
     result.plan.scenario = scenario.name;
-    result.plan.provenance_json = provenance(settings, result);
+    result.plan.provenance_json = solve_provenance_json_text("uavrelay python solve", settings, result);
   }
   return result;
 }
@@ -394,6 +368,8 @@ py::dict py_simulate(const Scenario& scenario, const Plan& plan, const py::objec
 // uavrelay.InputError (a ValueError): str() is the CLI's message, one "field: problem" a line;
 // .problems is the list of (field, problem) pairs.
 PyObject* input_error_type = nullptr;
+// uavrelay.IoError (an OSError): a file that cannot be read or written, as the CLI's exit 4.
+PyObject* io_error_type = nullptr;
 
 void translate_input_error(std::exception_ptr p) {
   try {
@@ -404,6 +380,8 @@ void translate_input_error(std::exception_ptr p) {
     py::object error = py::reinterpret_borrow<py::object>(input_error_type)(e.what());
     error.attr("problems") = problems;
     PyErr_SetObject(input_error_type, error.ptr());
+  } catch (const IoError& e) {
+    PyErr_SetString(io_error_type, e.what());
   }
 }
 
@@ -419,6 +397,10 @@ PYBIND11_MODULE(_uavrelay, m) {
       "'field: problem' per line; error.problems is the list of (field, problem) pairs.",
       PyExc_ValueError, nullptr);
   m.add_object("InputError", py::handle(input_error_type));
+  io_error_type = PyErr_NewExceptionWithDoc("uavrelay.IoError",
+                                            "A file that cannot be read or written (the command line's exit 4).",
+                                            PyExc_OSError, nullptr);
+  m.add_object("IoError", py::handle(io_error_type));
   py::register_exception_translator(&translate_input_error);
 
   // ---- Scenario ----
@@ -475,7 +457,11 @@ PYBIND11_MODULE(_uavrelay, m) {
     for (const auto& [key, meaning] : generator_keys()) keys[py::str(key)] = meaning;
     return keys;
   }, "The generator's keys (keyword arguments of generate) -> meaning");
-  m.def("setting_keys", &setting_keys, "The solver settings accepted by solve(settings={...})");
+  m.def("setting_keys", [] {
+    std::vector<std::string> names;
+    for (const SettingInfo& info : settings_table()) names.push_back(info.name);
+    return names;
+  }, "The solver settings accepted by solve(settings={...}), in table order");
 
   // ---- Plan ----
   py::class_<Plan>(m, "Plan", "A plan: trajectory, bandwidth and power of every link in every slot")

@@ -13,6 +13,7 @@ from ._uavrelay import (  # noqa: F401  (the public API)
     __version__,
     Devices,
     InputError,
+    IoError,
     Plan,
     Scenario,
     SolveResult,
@@ -32,6 +33,7 @@ from ._uavrelay import (  # noqa: F401  (the public API)
 __all__ = [
     "Devices",
     "InputError",
+    "IoError",
     "Plan",
     "Scenario",
     "SolveResult",

@@ -1,4 +1,4 @@
-// The rate model of MODEL.md ("Rates", "Windows", "Fading"): paper Lemma 1 planning rates
+// The rate model of docs/MODEL.md ("Rates", "Windows", "Fading"): paper Lemma 1 planning rates
 // (eq. Lemma1_1, Lemma1_2), the instantaneous rates of paper (10), the FD residual
 // self-interference of paper (8), and the transmission windows of each device.
 #include <algorithm>
@@ -16,7 +16,7 @@ double planning_gain() {
   return gain;
 }
 
-// A negative bandwidth or power is a constraint violation (MODEL.md 2, 3) that the evaluator
+// A negative bandwidth or power is a constraint violation (docs/MODEL.md 2, 3) that the evaluator
 // reports; for the rates it earns nothing and interferes with nothing, so that a broken plan
 // never yields NaN or negative bits.
 double physical(double value) { return std::max(value, 0.0); }
@@ -26,13 +26,13 @@ double small_scale_gain(const std::vector<std::vector<double>>* gains, int devic
   return gains ? (*gains)[device][slot_index] : planning_gain();
 }
 
-// |g_U|^2 of the FD loop in one slot, 1 unless drawn (MODEL.md "Fading").
+// |g_U|^2 of the FD loop in one slot, 1 unless drawn (docs/MODEL.md "Fading").
 double loop_gain(const std::vector<double>* loop, int slot_index) {
   return loop ? (*loop)[slot_index] : 1.0;
 }
 
 // Sum over all devices of the downlink power of every slot, sum_j p2[j][n]. All of it
-// interferes in FD, inside or outside the devices' windows (MODEL.md "Windows").
+// interferes in FD, inside or outside the devices' windows (docs/MODEL.md "Windows").
 std::vector<double> total_downlink_power_per_slot(const Plan& plan, int slots) {
   std::vector<double> total(slots, 0.0);
   for (const auto& device : plan.devices)
@@ -62,24 +62,6 @@ std::vector<double> gateway_path_loss_per_slot(const Scenario& scenario, const P
 }
 
 }  // namespace
-
-int last_uplink_slot(const Scenario& scenario) {
-  int last = 0;
-  for (const auto& device : scenario.devices) last = std::max(last, device.end_slot);
-  return last;
-}
-
-Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex) {
-  const Device& device = scenario.devices[device_index];
-  Windows windows;
-  windows.uplink_first = device.start_slot;
-  windows.uplink_last = device.end_slot;
-  // Decode-and-forward: FD relays k's data once it has been received whole (after e_k);
-  // HD first collects from every device, then relays (after e_max, paper Section IV).
-  windows.downlink_first = (duplex == Duplex::FD ? device.end_slot : last_uplink_slot(scenario)) + 1;
-  windows.downlink_last = scenario.slots;  // empty (first > last) when the first is N + 1
-  return windows;
-}
 
 double squared_link_distance(double altitude_m, Vec2 uav, Vec2 ground) {
   const double dx = uav.x - ground.x;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "model/json_io.hpp"
+#include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
@@ -127,20 +128,10 @@ std::string make_run_id(const std::string& x, const std::string& curve, Method m
   return id;
 }
 
-Experiment experiment_from_json_text(const std::string& text, const std::string& source) {
-  const Json root = json_io::parse_json_text(text, source);
-  FieldReader r;
-  Experiment e;
-  e.source_text = text;
-  if (!root.is_object()) {
-    r.add("", "an experiment file must be a JSON object, got " + describe_value(root));
-    throw InputError(r.listed_problems());
-  }
-  check_known_keys(r, root, "",
-                   {"format", "figure", "title", "preset", "set", "x", "curves", "methods", "duplex", "objective",
-                    "seeds", "solver", "plot"});
-  r.check_format(root, kFormat);
+namespace {
 
+// figure, title, preset and the generator overrides of every run.
+void read_header(FieldReader& r, const Json& root, Experiment& e) {
   if (auto figure = r.string_member(root, "", "figure", true)) {
     e.figure = *figure;
     if (e.figure.empty() || sanitize_id_part(e.figure) != e.figure || e.figure.find('=') != std::string::npos)
@@ -158,14 +149,16 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     }
   }
   if (const Json* set = r.member(root, "", "set", false)) e.set = read_key_values(r, *set, "set");
+}
 
-  // ---- x axis ----
+// The x axis: a generator key and its values (none: one point).
+void read_x_axis(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* x = r.member(root, "", "x", false)) {
     if (r.expect_object(*x, "x")) {
       check_known_keys(r, *x, "x", {"param", "values", "label", "scale"});
       if (auto param = r.string_member(*x, "x", "param", true)) {
         e.x_param = *param;
-        if (e.x_param.empty()) r.add("x.param", "must be a generator key (uavrelay generate --list), got \"\"");
+        if (e.x_param.empty()) r.add("x.param", "must be a generator key (docs/FILES.md), got \"\"");
       }
       if (const Json* values = r.member(*x, "x", "values", true)) {
         if (r.expect_array(*values, "x.values")) {
@@ -197,8 +190,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     e.x_values.clear();
     e.x_texts.assign(1, "");
   }
+}
 
-  // ---- curves ----
+// The curves, each with its generator and solver overrides (none: one unnamed curve).
+void read_curves(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* curves = r.member(root, "", "curves", false)) {
     if (r.expect_array(*curves, "curves")) {
       if (curves->empty()) r.add("curves", "must list at least one curve (or leave \"curves\" out)");
@@ -234,8 +229,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
   } else {
     e.curves.push_back({});  // one unnamed curve
   }
+}
 
-  // ---- methods, duplex, objective ----
+// The methods, at least one, no duplicates.
+void read_methods(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* methods = r.member(root, "", "methods", true)) {
     if (r.expect_array(*methods, "methods")) {
       if (methods->empty()) r.add("methods", "must list at least one method (sca, fixed-trajectory, fixed-resources)");
@@ -255,6 +252,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
       }
     }
   }
+}
+
+// The duplex modes, at least one, no duplicates.
+void read_duplexes(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* duplex = r.member(root, "", "duplex", true)) {
     if (r.expect_array(*duplex, "duplex")) {
       if (duplex->empty()) r.add("duplex", "must list at least one of \"fd\", \"hd\"");
@@ -274,6 +275,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
       }
     }
   }
+}
+
+// The objective (default max-served).
+void read_objective(FieldReader& r, const Json& root, Experiment& e) {
   if (auto objective = r.string_member(root, "", "objective", false)) {
     if (*objective == "max-served")
       e.objective = Objective::MaxServed;
@@ -282,8 +287,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     else
       r.add("objective", "must be \"max-served\" or \"max-throughput\", got " + Json(*objective).dump());
   }
+}
 
-  // ---- seeds ----
+// The seeds: a count N (1..N) or a list (default 1..20).
+void read_seeds(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* seeds = r.member(root, "", "seeds", false)) {
     if (seeds->is_array()) {
       if (seeds->empty()) r.add("seeds", "must list at least one seed");
@@ -312,8 +319,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
   } else {
     set_seed_count(e, 20);
   }
+}
 
-  // ---- solver ----
+// The solver settings of every run.
+void read_solver(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* solver = r.member(root, "", "solver", false)) {
     if (r.expect_object(*solver, "solver")) {
       check_known_keys(r, *solver, "solver", {"time_limit_s", "kill_after_s", "set"});
@@ -333,8 +342,10 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
         r.add("solver.set.time_limit_s", "use solver.time_limit_s");
     }
   }
+}
 
-  // ---- plot (read by scripts/plot_sweep.py; checked here so that a typo shows early) ----
+// The "plot" object (read by scripts/plot_sweep.py; checked here so that a typo shows early).
+void read_plot(FieldReader& r, const Json& root, Experiment& e) {
   e.plot_json = "{}";
   if (const Json* plot = r.member(root, "", "plot", false)) {
     if (r.expect_object(*plot, "plot")) {
@@ -362,7 +373,32 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
       e.plot_json = plot->dump();
     }
   }
+}
 
+}  // namespace
+
+Experiment experiment_from_json_text(const std::string& text, const std::string& source) {
+  const Json root = json_io::parse_json_text(text, source);
+  FieldReader r;
+  Experiment e;
+  e.source_text = text;
+  if (!root.is_object()) {
+    r.add("", "an experiment file must be a JSON object, got " + describe_value(root));
+    throw InputError(r.listed_problems());
+  }
+  check_known_keys(r, root, "",
+                   {"format", "figure", "title", "preset", "set", "x", "curves", "methods", "duplex", "objective",
+                    "seeds", "solver", "plot"});
+  r.check_format(root, kFormat);
+  read_header(r, root, e);
+  read_x_axis(r, root, e);
+  read_curves(r, root, e);
+  read_methods(r, root, e);
+  read_duplexes(r, root, e);
+  read_objective(r, root, e);
+  read_seeds(r, root, e);
+  read_solver(r, root, e);
+  read_plot(r, root, e);
   if (r.has_problems()) throw InputError(r.listed_problems());
   return e;
 }
@@ -425,7 +461,7 @@ std::vector<RunSpec> enumerate_runs(const Experiment& e) {
 
 std::vector<RunSpec> select_shard(const std::vector<RunSpec>& runs, int index, int count) {
   if (count < 1 || index < 1 || index > count)
-    throw InputError({{"--shard", "expected I/N with 1 <= I <= N, got " + std::to_string(index) + "/" + std::to_string(count)}});
+    throw InputError({{"shard", "expected I/N with 1 <= I <= N, got " + std::to_string(index) + "/" + std::to_string(count)}});
   std::vector<RunSpec> out;
   for (const auto& run : runs)
     if (run.index % static_cast<std::size_t>(count) == static_cast<std::size_t>(index - 1)) out.push_back(run);
@@ -443,7 +479,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
   int i = 0, n = 0;
   if (slash == std::string::npos || !whole(text.substr(0, slash), i) || !whole(text.substr(slash + 1), n) || n < 1 ||
       i < 1 || i > n)
-    throw InputError({{"--shard", "expected I/N with 1 <= I <= N (e.g. 3/10), got \"" + text + "\""}});
+    throw InputError({{"shard", "expected I/N with 1 <= I <= N (e.g. 3/10), got \"" + text + "\""}});
   return {i, n};
 }
 
@@ -485,7 +521,7 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
       } catch (const InputError& error) {
         for (const auto& p : error.problems()) {
           std::string where;
-          const std::string prefix = "--set ";
+          const std::string prefix = "set.";
           if (p.path.rfind(prefix, 0) == 0) {
             const std::string key = p.path.substr(prefix.size());
             if (key == e.x_param)
@@ -495,10 +531,13 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
             else if (has_key(e.set, key))
               where = member_path("set", key);
           }
+          InputProblem problem = p;
           if (where.empty())
             where = "preset " + e.preset + (e.x_param.empty() ? "" : ", x = " + e.x_texts[xi]) +
                     (e.curves[ci].name.empty() ? "" : ", curve " + e.curves[ci].name);
-          add_prefixed(problems, {p}, where);
+          else
+            problem.path.clear();  // `where` names the same key, as the file spells it
+          add_prefixed(problems, {problem}, where);
         }
       }
     }
@@ -506,8 +545,6 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
   for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
     for (Method m : e.methods)
       for (Duplex d : e.duplexes) {
-        RunSpec run;
-        run.curve_index = ci, run.method = m, run.duplex = d;
         Settings s;
         // Say which field: apply them one group at a time.
         try {

@@ -15,6 +15,7 @@
 
 #include "model/json_io.hpp"
 #include "model/text_number.hpp"
+#include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
@@ -273,31 +274,6 @@ ResultRow result_from_json_text(const std::string& text, const std::string& sour
   return row;
 }
 
-void write_file_atomic(const std::string& path, const std::string& text, bool sync) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError({{tmp, std::string("cannot open file for writing: ") + std::strerror(errno)}});
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError({{tmp, std::string("error while writing: ") + std::strerror(err)}});
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (sync) ::fsync(fd);
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError({{path, std::string("cannot rename the temporary file: ") + std::strerror(err)}});
-  }
-}
-
 std::vector<ResultRow> scan_results(const std::string& dir, std::vector<std::string>* skipped) {
   std::vector<ResultRow> rows;
   const fs::path runs = fs::path(dir) / "runs";
@@ -367,13 +343,13 @@ void link_or_copy_tree(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 MergeSummary merge_sweeps(const MergeOptions& options, std::ostream& log) {
-  if (options.inputs.empty()) throw InputError({{"merge", std::string("give at least one sweep directory")}});
-  if (options.output.empty()) throw InputError({{"-o", std::string("give the output directory")}});
+  if (options.inputs.empty()) throw InputError({{"inputs", std::string("give at least one sweep directory")}});
+  if (options.output.empty()) throw InputError({{"output", std::string("give the output directory")}});
   std::error_code ec;
   for (const auto& in : options.inputs) {
     if (!fs::is_directory(in, ec)) throw InputError({{in, "not a directory"}});
     if (fs::exists(options.output, ec) && fs::equivalent(in, options.output, ec))
-      throw InputError({{"-o", "the output directory must not be one of the inputs (" + in + ")"}});
+      throw InputError({{"output", "the output directory must not be one of the inputs (" + in + ")"}});
   }
   // Every input must hold a sweep of the same experiment.
   std::optional<Experiment> experiment;

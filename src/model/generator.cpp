@@ -1,4 +1,4 @@
-// Random scenarios for the paper's experiments: MODEL.md defaults, FIGURES.md presets, and
+// Random scenarios for the paper's experiments: docs/MODEL.md defaults, FIGURES.md presets, and
 // key=value overrides for the sweeps. The draws use std::mt19937_64 (its output sequence is
 // fixed by the C++ standard) with our own mapping to ranges, because the standard
 // distributions differ between library implementations; the same request therefore gives the
@@ -22,9 +22,8 @@ namespace {
 using json_io::Json;
 using json_io::number_text;
 
-// Upper bounds that keep a typo (K=2000000) from allocating for minutes.
-constexpr long long kMaxDevices = 100000;
-constexpr long long kMaxSlots = 1000000;
+// Upper bounds that keep a typo (K=2000000) from allocating for minutes: the scenario's
+// own limits (scenario.hpp).
 
 // Everything a preset fixes and a --set may change. Units as in the keys (dBm, dB, Mbit).
 struct GeneratorParams {
@@ -54,7 +53,7 @@ struct GeneratorParams {
 
 struct Preset {
   const char* name;
-  void (*apply)(GeneratorParams&);  // changes from the MODEL.md defaults
+  void (*apply)(GeneratorParams&);  // changes from the docs/MODEL.md defaults
 };
 
 // FIGURES.md rows; a figure with several curves carries its first (or only named) curve.
@@ -184,7 +183,7 @@ std::string apply_override(GeneratorParams& params, const KeySpec& spec, const s
     case ValueKind::SlotCount:
     case ValueKind::SlotIndex: {
       const long long low = spec.kind == ValueKind::SlotCount ? 2 : 1;
-      const long long high = spec.kind == ValueKind::DeviceCount ? kMaxDevices : kMaxSlots;
+      const long long high = spec.kind == ValueKind::DeviceCount ? kMaxDevices : kMaxSlots;  // int -> long long
       const auto whole = parse_whole(value);
       if (!whole || *whole < low || *whole > high)
         return "expected a whole number in [" + std::to_string(low) + ", " + std::to_string(high) + "]" + got;
@@ -208,7 +207,7 @@ std::string apply_override(GeneratorParams& params, const KeySpec& spec, const s
 // Ranges that cannot all be drawn from, named by the key to change.
 void check_ranges(const GeneratorParams& p, std::vector<InputProblem>& problems) {
   auto require = [&problems](bool ok, const std::string& key, const std::string& message) {
-    if (!ok) problems.push_back({"--set " + key, message});
+    if (!ok) problems.push_back({"set." + key, message});
   };
   require(p.data_min_mbit <= p.data_max_mbit, "data_max_mbit",
           "must be >= data_min_mbit (" + number_text(p.data_min_mbit) + "), got " + number_text(p.data_max_mbit));
@@ -221,6 +220,9 @@ void check_ranges(const GeneratorParams& p, std::vector<InputProblem>& problems)
               std::to_string(p.start_max));
   require(p.end_max <= p.slots, "end_max",
           "must be <= N (" + std::to_string(p.slots) + "), got " + std::to_string(p.end_max));
+  require(static_cast<double>(p.devices) * p.slots <= kMaxDeviceSlots, "K",
+          "K * N must be <= " + number_text(kMaxDeviceSlots) + ", got " + std::to_string(p.devices) + " * " +
+              std::to_string(p.slots));
 }
 
 // The fixed mapping from engine output to ranges (see the file comment).
@@ -268,7 +270,7 @@ Scenario generate_scenario(const GeneratorRequest& request) {
   if (!preset) {
     std::string known;
     for (const auto& name : generator_presets()) known += (known.empty() ? "" : ", ") + name;
-    throw InputError({{"--preset", "unknown preset " + Json(request.preset).dump() + "; known: " + known}});
+    throw InputError({{"preset", "unknown preset " + Json(request.preset).dump() + "; known: " + known}});
   }
 
   GeneratorParams p;
@@ -280,11 +282,13 @@ Scenario generate_scenario(const GeneratorRequest& request) {
     for (const KeySpec& candidate : key_specs())
       if (key == candidate.key) spec = &candidate;
     if (!spec) {
-      problems.push_back({"--set " + key, "unknown key (uavrelay generate --list shows the keys)"});
+      std::string known;
+      for (const KeySpec& candidate : key_specs()) known += (known.empty() ? "" : ", ") + std::string(candidate.key);
+      problems.push_back({"set." + key, "unknown key; known: " + known});
       continue;
     }
     const std::string error = apply_override(p, *spec, value);
-    if (!error.empty()) problems.push_back({"--set " + key, error});
+    if (!error.empty()) problems.push_back({"set." + key, error});
     overrides[key] = value;  // as given: the provenance reproduces the request
   }
   if (problems.empty()) check_ranges(p, problems);

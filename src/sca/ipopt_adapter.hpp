@@ -20,10 +20,15 @@ struct IpoptOptions {
   double bound_push = 1e-4;  // bound_push and bound_frac
   double max_hessian_perturbation = 1e-2;  // cap on Ipopt's inertia correction delta_w
   bool convexified_hessian = true;  // drop Hessian terms of rows whose multiplier has the wrong sign
+  std::string extra_options;  // Settings::ipopt_options, "name=value,..."
 };
 
 SubproblemSolution solve_subproblem(const ConvexSubproblem& subproblem, const IpoptOptions& options,
                                     const PrimalDual* warm = nullptr);
+
+// "" when Ipopt accepts every option of `options` ("name=value,..." as Settings::ipopt_options),
+// else which one it rejects. Checked silently (no console output), once, by Settings::validate.
+std::string ipopt_options_problem(const std::string& options);
 
 
 }  // namespace uavrelay::sca

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "sca/floor.hpp"
 #include "sca/formulation.hpp"
 #include "sca/ipm_adapter.hpp"
 #include "sca/ipopt_adapter.hpp"
@@ -84,7 +85,7 @@ class Engine {
     return spec;
   }
 
-  // Psi^(0): the straight line with the equal shares of MODEL.md in every active device's
+  // Psi^(0): the straight line with the equal shares of docs/MODEL.md in every active device's
   // windows and no bits yet (r = 0, lambda = 0). It is feasible for (P13) by construction,
   // so (P13_1) is not needed to find a start (see docs/ALGORITHM.md).
   Iterate initial_point(const std::vector<bool>& active) const {
@@ -237,6 +238,7 @@ class Engine {
     options.mu_strategy = settings_.ipopt_mu_strategy;
     options.bound_push = settings_.ipopt_bound_push;
     options.max_hessian_perturbation = settings_.ipopt_max_hessian_perturbation;
+    options.extra_options = settings_.ipopt_options;
     options.convexified_hessian = settings_.convexified_hessian;
     // Each attempt gets what is left of the phase's deadline.
     auto solve_within_deadline = [&](IpoptOptions attempt_options, const PrimalDual* start) {
@@ -689,6 +691,26 @@ std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active)
   return set;
 }
 
+// The guarantee of floor.hpp: a certified SCA plan that serves fewer than the straight-line
+// equal-share plan is replaced by it (the message says so); so is a failed certification.
+void keep_above_floor(const Scenario& scenario, const Settings& settings, Certified& served,
+                      std::ostringstream& notes, double elapsed_s) {
+  // Within a time limit, the per-slot refinement gets what is left (the 1/K floor always runs).
+  const double left = settings.time_limit_s > 0 ? std::max(0.0, settings.time_limit_s - elapsed_s)
+                                                : std::numeric_limits<double>::infinity();
+  // fixed-resources (BFD2/BHD2) plans give every served device 1/K: only that rule is one.
+  FloorPlan floor = straight_line_floor(scenario, settings.duplex, left, settings.method != Method::FixedResources);
+  if (!floor.ok || (served.ok && floor.evaluation.served <= served.evaluation.served)) return;
+  notes << "the " << to_string(settings.method) << " plan "
+        << (served.ok ? "served " + std::to_string(served.evaluation.served) : std::string("was not certified"))
+        << ", fewer than the straight-line equal-share floor: returned the floor (" << floor.evaluation.served
+        << " served); ";
+  served.ok = true;
+  served.plan = std::move(floor.plan);
+  served.plan.method = to_string(settings.method);
+  served.evaluation = std::move(floor.evaluation);
+}
+
 void finish(SolveResult& result, Engine& engine, double seconds) {
   while (result.message.size() >= 2 && result.message.compare(result.message.size() - 2, 2, "; ") == 0)
     result.message.resize(result.message.size() - 2);
@@ -716,12 +738,7 @@ namespace {
 SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
                             const Plan* start, const std::atomic<bool>* stop, int served_target) {
   SolveResult result;
-  const std::vector<std::string> bad = settings.validate();
-  if (!bad.empty()) {
-    result.status = SolveStatus::InvalidSettings;
-    for (const auto& b : bad) result.message += (result.message.empty() ? "" : "; ") + b;
-    return result;
-  }
+  require_valid(settings);  // bad input of any kind: InputError (solve.hpp)
   require_valid(scenario);
   Engine engine(scenario, settings, progress, stop);
   engine.set_served_target(settings.objective == Objective::MaxServed ? served_target : -1);
@@ -750,6 +767,7 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
     phase = max_served_loop(engine);
     engine.set_deadline_fraction(then_throughput ? 0.6 : 1.0);
     served = certify(engine, phase.point, false, notes);
+    keep_above_floor(scenario, settings, served, notes, engine.elapsed());
     if (!served.ok) {
       result.status = SolveStatus::CertificationFailed;
       result.message = served.message + "; " + notes.str();

@@ -74,7 +74,7 @@ def test_a_plan_of_another_scenario_is_rejected_by_evaluate(tiny_fd):
 
 
 def test_unwritable_output_raises(tiny, tiny_fd):
-    with pytest.raises(uavrelay.InputError, match="cannot open file for writing"):
+    with pytest.raises(uavrelay.IoError, match="cannot open file for writing"):
         tiny.write("/nonexistent-dir/x.json")
-    with pytest.raises(uavrelay.InputError, match="cannot open file for writing"):
+    with pytest.raises(uavrelay.IoError, match="cannot open file for writing"):
         tiny_fd.plan.write("/nonexistent-dir/x.plan.json")

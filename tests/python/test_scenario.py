@@ -71,7 +71,8 @@ def test_edit_through_json(tiny):
 
 
 def test_generate_matches_the_cli_generator(tmp_path):
-    # Keyword arguments are the generator's --set keys; numbers are passed as the CLI's text.
+    # Keyword arguments are the generator's --set keys (errors name them set.KEY, as the library
+    # does); numbers are passed as the CLI's text.
     scenario = uavrelay.generate("fig10", seed=3, area=800, K=7, data_max_mbit=60.5)
     out = tmp_path / "cli.json"
     run_cli("generate", "--preset", "fig10", "--seed", 3, "--set", "area=800", "--set", "K=7",
@@ -91,10 +92,10 @@ def test_generate_is_reproducible():
 
 
 @pytest.mark.parametrize("kwargs, field", [
-    (dict(K="many"), "--set K"),
-    (dict(bogus=1), "--set bogus"),
-    (dict(end_max=80), "--set end_max"),
-    (dict(K=[1, 2]), "--set K"),
+    (dict(K="many"), "set.K"),
+    (dict(bogus=1), "set.bogus"),
+    (dict(end_max=80), "set.end_max"),
+    (dict(K=[1, 2]), "set.K"),
 ])
 def test_generate_errors_name_the_key(kwargs, field):
     with pytest.raises(uavrelay.InputError) as error:
