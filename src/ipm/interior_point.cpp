@@ -410,12 +410,13 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   hess_.assign(shape_.hessian_rows.size(), 0.0);
   y_.assign(mi_, 0.0);
   w_.assign(me_, 0.0);
-  if (!evaluate(true)) {
+  auto failed_start = [&](const char* message) {
     result.status = IpmStatus::EvaluationFailure;
-    result.message = "the rows are not finite at the start";
+    result.message = message;
     fill_result(result);
     return result;
-  }
+  };
+  if (!evaluate(true)) return failed_start("the rows are not finite at the start");
   scale_rows();
   analyze();
   h_.assign(mi_, 0.0);
@@ -445,12 +446,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     if (has_lower_[f]) zl_[f] = mu0 / slack_l_[f];
     if (has_upper_[f]) zu_[f] = mu0 / slack_u_[f];
   }
-  if (!evaluate(true)) {
-    result.status = IpmStatus::EvaluationFailure;
-    result.message = "the derivatives are not finite at the start";
-    fill_result(result);
-    return result;
-  }
+  if (!evaluate(true)) return failed_start("the derivatives are not finite at the start");
   residuals();
 
   std::vector<double> cs(mi_), cl(nf_), cu(nf_);

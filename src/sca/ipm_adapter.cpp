@@ -22,20 +22,7 @@ SubproblemProgram::SubproblemProgram(const ConvexSubproblem& sub)
   shape_.hessian_cols = hess_.cols;
 }
 
-bool SubproblemProgram::rows(const double* x, double* g) const {
-  struct ValueSink : Sink {
-    double* g;
-    bool finite = true;
-    void value(int row, double v) override {
-      g[row] = v;
-      finite = finite && std::isfinite(v);
-    }
-  } sink;
-  sink.g = g;
-  std::fill(g, g + shape_.num_rows, 0.0);
-  sub_.traverse(x, sink);
-  return sink.finite;
-}
+bool SubproblemProgram::rows(const double* x, double* g) const { return evaluate_rows(sub_, x, g); }
 
 bool SubproblemProgram::derivatives(const double* x, const double* row_weights, double* g, double* jacobian,
                                     double* hessian) const {

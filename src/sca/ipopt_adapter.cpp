@@ -98,20 +98,9 @@ class SubproblemTnlp : public Ipopt::TNLP {
     }
   }
 
-  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
     try {
-      struct ValueSink : Sink {
-        Number* g;
-        bool finite = true;
-        void value(int row, double v) override {
-          g[row] = v;
-          finite = finite && std::isfinite(v);
-        }
-      } sink;
-      sink.g = g;
-      std::fill(g, g + m, 0.0);
-      sub_.traverse(x, sink);
-      return sink.finite;
+      return evaluate_rows(sub_, x, g);
     } catch (...) {
       return false;
     }

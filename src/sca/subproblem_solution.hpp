@@ -34,6 +34,8 @@ struct SparseStructure {
   std::vector<int> slot_of_entry;  // emission order -> index in rows/cols
 };
 SparseStructure jacobian_structure(const ConvexSubproblem& subproblem);
+// The row values g(x) of a subproblem (num_constraints() entries); false when one is not finite.
+bool evaluate_rows(const ConvexSubproblem& subproblem, const double* x, double* g);
 SparseStructure hessian_structure(const ConvexSubproblem& subproblem);
 
 }  // namespace uavrelay::sca

@@ -2,6 +2,7 @@
 #include "sca/subproblem_solution.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 
@@ -46,6 +47,21 @@ SparseStructure collect_structure(const ConvexSubproblem& sub, bool hessian) {
 }
 
 }  // namespace
+
+bool evaluate_rows(const ConvexSubproblem& sub, const double* x, double* g) {
+  struct ValueSink : Sink {
+    double* g;
+    bool finite = true;
+    void value(int row, double v) override {
+      g[row] = v;
+      finite = finite && std::isfinite(v);
+    }
+  } sink;
+  sink.g = g;
+  std::fill(g, g + sub.num_constraints(), 0.0);
+  sub.traverse(x, sink);
+  return sink.finite;
+}
 
 SparseStructure jacobian_structure(const ConvexSubproblem& sub) { return collect_structure(sub, false); }
 SparseStructure hessian_structure(const ConvexSubproblem& sub) { return collect_structure(sub, true); }
