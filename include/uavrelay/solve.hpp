@@ -102,6 +102,10 @@ struct Settings {
   int ipm_max_iterations = 200;
   // 1 prints every Newton step of every subproblem to stderr (diagnostics).
   int ipm_print_level = 0;
+  // A subproblem the interior-point method cannot solve goes to Ipopt only up to this many
+  // variables (0 = never): Ipopt's MUMPS needs minutes per subproblem at K 60 and runs out of
+  // memory, or crashes, at K 200, N 700 (500k variables). K 60, N 160 has 35k variables.
+  int ipopt_fallback_max_variables = 50000;
 
   // ---- The upper bound (docs/BOUND.md) ----
   // Compute the bound first (SolveResult::upper_bound, gap); max-served then stops with

@@ -234,6 +234,8 @@ const std::vector<Record>& settings_records() {
            "interior-point scaled primal, dual and complementarity tolerance"),
       integer("ipm_max_iterations", &Settings::ipm_max_iterations, at_least(1), "Newton steps per subproblem, at most"),
       integer("ipm_print_level", &Settings::ipm_print_level, closed(0, 1), "1 prints every Newton step to stderr"),
+      integer("ipopt_fallback_max_variables", &Settings::ipopt_fallback_max_variables, at_least(0, "(0 = never)"),
+              "a subproblem the interior-point method cannot solve goes to Ipopt only up to this size"),
       // ---- the upper bound ----
       flag("compute_bound", &Settings::compute_bound,
            "compute the upper bound first (gap; max-served stops at it with status optimal)"),

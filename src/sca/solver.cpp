@@ -219,6 +219,13 @@ class Engine {
     SubproblemSolution solution;
   };
 
+  // A subproblem stopped by its iteration or time budget at a feasible point (violation
+  // <= 1e-6): any feasible point of the inner approximation is feasible for the true problem.
+  static bool is_feasible_stop(const SubproblemSolution& s) {
+    return (s.outcome == SubproblemOutcome::IterationLimit || s.outcome == SubproblemOutcome::TimeLimit) &&
+           !s.solution.x.empty() && s.max_violation <= 1e-6;
+  }
+
   // One SCA iteration: approximate at `point`, solve, evaluate; recorded and reported.
   Step iterate(const SubproblemSpec& spec, const Iterate& point, const std::string& phase, PrimalDual* warm) {
     IterationRecord rec;
@@ -247,14 +254,19 @@ class Engine {
     };
     const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
+    bool ipm_feasible = false, no_fallback = false;
     if (settings_.backend == Backend::InteriorPoint) {
       ipm::IpmSettings ipm_settings;
       ipm_settings.tolerance = settings_.ipm_tolerance;
       ipm_settings.max_iterations = settings_.ipm_max_iterations;
       if (settings_.time_limit_s > 0) ipm_settings.max_wall_s = std::max(0.01, deadline() - elapsed());
       step.solution = solve_subproblem_ipm(subproblem, ipm_settings, settings_.ipm_print_level);
-      // A subproblem the interior-point method cannot solve goes to Ipopt (below).
-      if (!step.solution.usable() && !out_of_time()) {
+      // A subproblem the interior-point method cannot solve goes to Ipopt (below), unless its
+      // last point is feasible (used as a feasible stop, below): at K 60 and more one Ipopt
+      // subproblem costs minutes.
+      ipm_feasible = is_feasible_stop(step.solution);
+      no_fallback = subproblem.num_variables() > settings_.ipopt_fallback_max_variables;
+      if (!step.solution.usable() && !ipm_feasible && !no_fallback && !out_of_time()) {
         const SubproblemSolution first = step.solution;
         step.solution = solve_within_deadline(options, nullptr);
         step.solution.iterations += first.iterations;
@@ -263,7 +275,7 @@ class Engine {
     } else {
       step.solution = solve_within_deadline(options, warm_fits ? warm : nullptr);
     }
-    if (!step.solution.usable() && !out_of_time()) {
+    if (!step.solution.usable() && !ipm_feasible && !no_fallback && !out_of_time()) {
       // Ipopt fails on a few subproblems (Restoration_Failed after an emergency step,
       // docs/ALGORITHM.md). Retry 1: the other barrier strategy and Ipopt's default bound
       // push. Retry 2: also Ipopt's unbounded inertia correction, which is slow (up to 1 s per
@@ -296,10 +308,7 @@ class Engine {
     // iteration or time budget still gives a usable point when that point is feasible: any
     // feasible point of the inner approximation is feasible for the true problem, and the
     // tightening makes it exact (the objective may improve less than at the optimum).
-    const bool feasible_stop = (step.solution.outcome == SubproblemOutcome::IterationLimit ||
-                                step.solution.outcome == SubproblemOutcome::TimeLimit) &&
-                               !step.solution.solution.x.empty() && step.solution.max_violation <= 1e-6;
-    if (step.solution.usable() || feasible_stop) {
+    if (step.solution.usable() || is_feasible_stop(step.solution)) {
       step.next = tighten(subproblem.to_iterate(step.solution.solution.x.data()), spec);
       step.ok = true;
       if (warm != nullptr) *warm = step.solution.solution;
