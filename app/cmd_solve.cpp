@@ -48,7 +48,7 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
     std::printf("%-22s %.3f Mbit (max-served start)\n", "start throughput", r.start_total_throughput_mbit);
   }
   std::printf("%-22s %.1f / %.1f Mbit\n", "max cache", r.evaluation.max_cache_bits / 1e6, scenario.cache_bits / 1e6);
-  std::printf("%-22s %d SCA, %d Ipopt\n", "iterations", r.sca_iterations, r.ipopt_iterations);
+  std::printf("%-22s %d SCA, %d subproblem\n", "iterations", r.sca_iterations, r.ipopt_iterations);
   std::printf("%-22s %.2f s\n", "time", r.solve_s);
   std::printf("%-22s %s\n", "message", r.message.c_str());
 }
