@@ -357,4 +357,26 @@ TEST(Subproblem, ExpansionPointIsFeasibleAndEveryApproximationIsTightThere) {
   }
 }
 
+TEST(Subproblem, RowNamesSayTheFamilyTheDeviceAndTheSlot) {
+  // row_name is what a failing row is reported by: the family with the 1-based device and slot.
+  const Scenario s = small_instance(3, 10);
+  const ScaledProblem p = make_scaled_problem(s, Duplex::FD);
+  SubproblemSpec spec;
+  spec.active.assign(3, true);
+  spec.ratio_set.assign(3, true);
+  ConvexSubproblem sub(p, spec, busy_point(p, s));
+  // Row 0 is device 1's first uplink slot: its distance row.
+  const int first_uplink_slot = p.windows[0].uplink_first;
+  EXPECT_EQ(sub.row_name(0), "distance[k=1,n=" + std::to_string(first_uplink_slot) + "] (row 0)");
+  EXPECT_EQ(sub.row_name(1), "uplink-phi[k=1,n=" + std::to_string(first_uplink_slot) + "] (row 1)");
+  bool speed = false, collect = false, cache = false;
+  for (int r = 0; r < sub.num_constraints(); ++r) {
+    const std::string name = sub.row_name(r);
+    speed = speed || name.rfind("speed[n=", 0) == 0;
+    collect = collect || name.rfind("collect-cap[k=", 0) == 0;
+    cache = cache || name.rfind("cache-running-sum[n=", 0) == 0;
+  }
+  EXPECT_TRUE(speed && collect && cache);
+}
+
 }  // namespace

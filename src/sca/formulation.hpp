@@ -105,6 +105,9 @@ struct Sink {
   virtual void hessian(int /*row*/, int /*i*/, int /*j*/, double /*v*/) {}
   // Called once per row, after its entries: lower <= g_row(x) <= upper; `family` names it.
   virtual void row_bounds(int /*row*/, double /*lower*/, double /*upper*/, const char* /*family*/) {}
+  // Called once per row, after row_bounds: the row's family and its device and slot (0-based;
+  // -1 where the row is not per device or per slot).
+  virtual void row_label(int /*row*/, const char* /*family*/, int /*k*/, int /*n*/) {}
 };
 
 class ConvexSubproblem {
@@ -138,6 +141,19 @@ class ConvexSubproblem {
   struct DownlinkExpansion { double p0, zeta0, phi0, a0, beta; };
 
   int add_variable(double lower, double upper, double start);
+  // traverse(), one constraint family per function, each headed by its equation.
+  struct RowWriter;
+  void distance_row(const double* x, RowWriter& w, int qx, int qy, int zeta, Vec2 node) const;
+  void product_row(const double* x, RowWriter& w, int r, int a, int phi, double a0, double phi0, double beta) const;
+  void uplink_rows(const double* x, RowWriter& w, int k, int n) const;
+  void downlink_rows(const double* x, RowWriter& w, int k, int n) const;
+  void gateway_distance_rows(const double* x, RowWriter& w) const;
+  void interference_rows(const double* x, RowWriter& w) const;
+  void bandwidth_power_rows(const double* x, RowWriter& w) const;
+  void speed_rows(const double* x, RowWriter& w) const;
+  void device_data_rows(const double* x, RowWriter& w) const;
+  void cache_rows(const double* x, RowWriter& w) const;
+  void min_served_row(const double* x, RowWriter& w) const;
   void build_layout(const Iterate& point);
   void build_objective();
 
