@@ -53,7 +53,7 @@ struct Experiment {
 };
 
 // Errors name fields, never command-line flags: an experiment field ("curves[1].set.end_min"),
-// or a SweepOptions / MergeOptions member ("shard", "jobs", "seeds", "dir", "output",
+// or a SweepOptions / MergeOptions member ("shard", "run", "jobs", "seeds", "dir", "output",
 // "inputs") that the command line maps to its flag.
 //
 // Parses an experiment file. Throws InputError with every problem, each naming its field
@@ -144,6 +144,7 @@ struct SweepOptions {
   int jobs = 1;                // worker processes
   std::optional<std::size_t> limit;  // only the first N runs (of this shard)
   std::string shard;           // "I/N": only shard I of N (runs whose index % N == I - 1); "" = all
+  std::string run_id;          // only the run with this id (a row's run_id); "" = all. Not with shard
   bool retry_failed = false;   // redo runs whose status is crashed / killed-timeout / error
   bool dry_run = false;        // check and count, run nothing
   double progress_interval_s = 0;  // 0: a progress line after every run

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -484,6 +485,17 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   int shard_index = 1, shard_count = 1;
   if (!o.shard.empty()) std::tie(shard_index, shard_count) = parse_shard(o.shard);
   std::vector<RunSpec> runs = select_shard(all_runs, shard_index, shard_count);
+  if (!o.run_id.empty()) {
+    // One run by its id: anyone can redo a single committed row.
+    if (!o.shard.empty()) throw InputError({{"run", std::string("give either a run id or a shard, not both")}});
+    const auto it = std::find_if(all_runs.begin(), all_runs.end(), [&](const RunSpec& r) { return r.id == o.run_id; });
+    if (it == all_runs.end())
+      throw InputError({{"run", "no run \"" + o.run_id + "\" in " + o.experiment_path + " (" +
+                                    std::to_string(all_runs.size()) + " runs, seeds 1.." +
+                                    std::to_string(e.seeds.empty() ? 0 : e.seeds.back()) +
+                                    "; a row of a sweep run with --seeds N needs the same --seeds)"}});
+    runs = {*it};
+  }
   if (o.limit && *o.limit < runs.size()) runs.resize(*o.limit);
 
   SweepSummary summary;
@@ -491,8 +503,10 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   const fs::path dir(o.dir);
   const fs::path csv = dir / "results.csv";
   const fs::path stored = dir / "experiment.json";
-  const std::string tag = "sweep " + e.figure + (shard_count > 1 ? " shard " + std::to_string(shard_index) + "/" +
-                                                                     std::to_string(shard_count) : "");
+  const std::string tag = "sweep " + e.figure +
+                          (shard_count > 1 ? " shard " + std::to_string(shard_index) + "/" + std::to_string(shard_count)
+                                           : "") +
+                          (o.run_id.empty() ? "" : " run " + o.run_id);
   check_same_experiment(o, e, stored);
   std::optional<SweepLock> lock;  // not for a dry run, which writes nothing
   if (!o.dry_run) {
