@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps configure build run test bench clean
+.PHONY: deps configure build run test test-slurm bench clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -20,6 +20,11 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# A real one-node Slurm cluster on localhost runs docs/slurm-array.sbatch (installs slurm-wlm
+# and munge; needs root). Not part of `make test`: docs/EXPERIMENTS.md.
+test-slurm: build
+	bash scripts/test-slurm.sh $(BUILD)
 
 bench: build
 	bash scripts/bench.sh $(BUILD)

@@ -16,6 +16,7 @@
 #
 # Each task runs $SLURM_CPUS_PER_TASK worker processes (uavrelay sweep --jobs). PBS/Torque:
 # the same with "#PBS -J 1-20" and PBS_ARRAY_INDEX in place of SLURM_ARRAY_TASK_ID.
+# Tested on a real one-node Slurm cluster by scripts/test-slurm.sh (make test-slurm).
 #
 #SBATCH --job-name=uavrelay-sweep
 #SBATCH --array=1-4
