@@ -208,3 +208,23 @@ TEST(Backends, InteriorPointAndIpoptCertifyTheSameServedCount) {
 }
 
 }  // namespace
+
+namespace {
+
+// BFD2/BHD2 max-throughput: the certified max-served plan gives its unserved devices nothing,
+// but the benchmark fixes every device's shares at 1/K; from zero shares the throughput
+// subproblem had no feasible point and every such run ended subproblem-failed.
+TEST(Benchmarks, FixedResourcesMaxThroughputFinishesCleanlyWhenSomeDevicesAreUnserved) {
+  const Scenario s = small_random(11, "40", "120");
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const SolveResult served = run(s, d, Objective::MaxServed, Method::FixedResources);
+    expect_valid(s, served);
+    ASSERT_LT(served.evaluation.served, s.num_devices()) << "the case needs an unserved device";
+    const SolveResult r = run(s, d, Objective::MaxThroughput, Method::FixedResources);
+    expect_valid(s, r);
+    EXPECT_NE(r.status, SolveStatus::SubproblemFailed) << to_string(d) << ": " << r.message;
+    EXPECT_GE(r.evaluation.served, served.evaluation.served);
+  }
+}
+
+}  // namespace

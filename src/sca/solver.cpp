@@ -672,7 +672,20 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
     // Sum lambda >= N - 1/2: with lambda <= 1, "= N" would leave (P3:b) no interior when N
     // equals the number of servable devices; certification then requires the exact set.
     spec.min_served = std::max(0.0, min_served - 0.5);
-    if (it == 1) point = engine.tighten(point, spec);
+    if (it == 1) {
+      // BFD2/BHD2 fix every device's shares at 1/K (a, and p2 = P_U / K). A certified plan gives
+      // its unserved devices nothing, and with their shares fixed at zero the downlink bound
+      // (35) at zero power is negative while Phi >= 0: the subproblem had no feasible point
+      // (every BFD2/BHD2 max-throughput run ended subproblem-failed). Partial deliveries count
+      // here, so every servable device gets its equal shares back.
+      if (settings.method == Method::FixedResources) {
+        const Iterate shares = engine.initial_point(active);
+        point.a1 = shares.a1;
+        point.a2 = shares.a2;
+        point.p2 = shares.p2;
+      }
+      point = engine.tighten(point, spec);
+    }
     Engine::Step step = engine.iterate(spec, point, "throughput", &warm);
     if (!step.ok) {
       result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
