@@ -187,7 +187,7 @@ struct IterationRecord {
   int served_rounded = 0;     // devices with lambda >= 0.5
   double max_violation = 0;   // worst constraint violation of the subproblem's solution
   std::string subproblem_status;  // Ipopt's return status
-  int ipopt_iterations = 0;
+  int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double approximate_s = 0, solve_s = 0, evaluate_s = 0;  // time of each phase of the iteration
   double elapsed_s = 0;       // since the solve began
 };
@@ -199,7 +199,7 @@ struct SolveResult {
   Evaluation evaluation;      // the evaluator's verdict on `plan`
   std::vector<IterationRecord> history;
   int sca_iterations = 0;
-  int ipopt_iterations = 0;
+  int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double solve_s = 0;
   // max-throughput: the served count required, and the max-served start it began from.
   int min_served = 0;

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <string>
@@ -276,7 +275,6 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
     if (options.max_cpu_s > 0) opt.SetNumericValue("max_cpu_time", options.max_cpu_s);
     opt.SetStringValue("hessian_approximation", "exact");
     opt.SetStringValue("linear_solver", "mumps");
-    if (std::getenv("UAVRELAY_IPOPT_TIMING")) opt.SetStringValue("print_timing_statistics", "yes");
     opt.SetStringValue("mu_strategy", options.mu_strategy);
     opt.SetNumericValue("bound_push", options.bound_push);
     opt.SetNumericValue("bound_frac", options.bound_push);
