@@ -578,6 +578,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     }
     rec.sigma = sigma;
     rec.linear_residual = linear_residual_;
+    rec.regularized_pivots = regularized_pivots_;
     const double tau = std::max(settings_.step_to_boundary, 1.0 - barrier);
     double ap = step_to_boundary(s_, ds_, tau, 1.0);
     for (int f = 0; f < nf_; ++f) {

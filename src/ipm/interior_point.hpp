@@ -72,6 +72,7 @@ struct IpmIteration {
   double step_primal = 0, step_dual = 0;
   double regularization = 0;
   double linear_residual = 0;      // relative residual of the Newton system after refinement
+  int regularized_pivots = 0;      // pivots replaced by the dynamic regularization
 };
 
 struct IpmResult {

@@ -102,9 +102,9 @@ SubproblemSolution solve_subproblem_ipm(const ConvexSubproblem& sub, const ipm::
                    program.shape().num_variables, program.shape().num_rows, r.kkt_dimension, r.kkt_nonzeros,
                    r.factor_nonzeros, ipm::to_string(r.status), r.message.c_str(), r.analyze_s, r.factor_s, r.evaluate_s);
       for (const auto& h : r.history)
-        std::fprintf(stderr, "  %3d obj %.8e pr %.2e du %.2e mu %.2e sig %.2e ap %.2e ad %.2e reg %.1e lin %.1e\n", h.iteration,
+        std::fprintf(stderr, "  %3d obj %.8e pr %.2e du %.2e mu %.2e sig %.2e ap %.2e ad %.2e reg %.1e lin %.1e piv %d\n", h.iteration,
                      h.objective, h.primal_residual, h.dual_residual, h.mu, h.sigma, h.step_primal, h.step_dual,
-                     h.regularization, h.linear_residual);
+                     h.regularization, h.linear_residual, h.regularized_pivots);
     }
     if (print_level > 0) {
       std::vector<int> idx(r.row_residuals.size());
