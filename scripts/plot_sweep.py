@@ -89,19 +89,41 @@ def row_value(row, column):
     return None
 
 
+BOUND_COLUMNS = {"served_percent": "upper_bound", "served": "upper_bound",
+                 "served_throughput_mbit": "throughput_upper_bound_mbit",
+                 "total_throughput_mbit": "throughput_upper_bound_mbit"}
+LIMIT_STATUSES = {"time-limit", "iteration-limit", "killed-timeout"}
+FAILED_STATUSES = {"crashed", "error", "subproblem-failed", "certification-failed"}
+
+
 def bound_value(row, column):
-    """The row's upper bound in the units of a served column, None when absent."""
-    text = row.get("upper_bound", "")
-    if text in ("", None) or column not in ("served_percent", "served"):
+    """The row's upper bound in the units of the plotted column, None when absent.
+
+    Served columns use upper_bound (the served count); throughput columns use
+    throughput_upper_bound_mbit, which bounds the total and hence the served throughput."""
+    text = row.get(BOUND_COLUMNS.get(column, ""), "")
+    if text in ("", None):
         return None
-    if column == "served":
+    if column != "served_percent":
         return float(text)
     k = row.get("K", "")
     return 100.0 * float(text) / float(k) if k and float(k) > 0 else None
 
 
-def bound_series(rows, column, panels_by):
-    """{(panel, curve, duplex): {x: mean bound}} over the rows that carry one."""
+def scenario_keys(experiment):
+    """{curve name: key}: curves with the same generator settings share a scenario, so a bound.
+
+    A curve that changes only the solver (the paper's schedule) gets the key of the first
+    curve with its scenario, whose bound it shares."""
+    keys, first = {}, {}
+    for c in experiment.get("curves") or [{"name": ""}]:
+        setting = json.dumps(c.get("set", {}), sort_keys=True)
+        keys[c.get("name", "")] = first.setdefault(setting, c.get("name", ""))
+    return keys
+
+
+def bound_series(rows, column, panels_by, scenario_key):
+    """{(panel, scenario curve, duplex): {x: [bounds]}} over the rows that carry one."""
     series = {}
     for row in rows:
         value = bound_value(row, column)
@@ -112,8 +134,10 @@ def bound_series(rows, column, panels_by):
         except ValueError:
             continue
         panel = {"duplex": row["duplex"].upper(), "method": row["label"], "curve": row["curve"]}.get(panels_by, "")
-        series.setdefault((panel, row["curve"], row["duplex"].upper()), {}).setdefault(x, []).append(value)
-    return {key: {x: sum(v) / len(v) for x, v in by_x.items()} for key, by_x in series.items()}
+        key = (panel, scenario_key.get(row["curve"], row["curve"]), row["duplex"].upper())
+        series.setdefault(key, {}).setdefault(x, {})[(row["seed"])] = value
+    # One value per seed (every method of a seed has the same scenario, so the same bound).
+    return {key: {x: list(v.values()) for x, v in by_x.items()} for key, by_x in series.items()}
 
 
 def mean_ci(values):
@@ -183,7 +207,9 @@ def plot_lines(experiment, rows, out_png):
         panels = [""]
     fig, axes = plt.subplots(1, len(panels), figsize=(6.4 * len(panels), 4.8), squeeze=False)
     labels_all = sorted({k[2] for k in keys}, key=method_rank)
-    bounds = bound_series(rows, column, plot.get("panels", "none"))
+    scenario_key = scenario_keys(experiment)
+    bounds = {key: {x: mean_ci(v)[0] for x, v in by_x.items()}
+              for key, by_x in bound_series(rows, column, plot.get("panels", "none"), scenario_key).items()}
     duplex_of = {(r["curve"], r["label"]): r["duplex"].upper() for r in rows}
     for pi, panel in enumerate(panels):
         ax = axes[0][pi]
@@ -209,7 +235,7 @@ def plot_lines(experiment, rows, out_png):
             ax.errorbar([x * x_scale for x in xs], means, yerr=cis, color=color, linestyle=style, marker=marker,
                         markersize=5, capsize=3, linewidth=1.4,
                         label=series_name(curve, label, curve_labels, len(curves_here), len(labels)))
-            bound_key = (panel, curve, duplex_of.get((curve, label), ""))
+            bound_key = (panel, scenario_key.get(curve, curve), duplex_of.get((curve, label), ""))
             if bound_key in bounds:
                 by_x = bounds.pop(bound_key)  # once per curve and mode
                 bxs = sorted(by_x)
@@ -244,7 +270,26 @@ def fmt(v):
     return f"{v:.1f}" if abs(v) < 1e4 else f"{v:.4g}"
 
 
-def write_summary(experiment, stats, keys, curve_labels, column, x_scale, csv_path, md_path):
+def run_accounting(rows):
+    """Markdown lines: how many runs, how many stopped on a limit or failed, by status."""
+    by_status = {}
+    for r in rows:
+        by_status[r.get("status", "")] = by_status.get(r.get("status", ""), 0) + 1
+    limit = sum(n for st, n in by_status.items() if st in LIMIT_STATUSES)
+    failed = sum(n for st, n in by_status.items() if st in FAILED_STATUSES)
+    total = len(rows)
+    share = 100.0 * limit / total if total else 0.0
+    statuses = ", ".join(f"{st} {n}" for st, n in sorted(by_status.items(), key=lambda kv: -kv[1]))
+    return [f"Runs: {total} ({statuses}); stopped on a time or iteration limit: {limit} ({share:.1f} %); "
+            f"failed: {failed}."]
+
+
+def write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale, csv_path, md_path):
+    plot = experiment.get("plot", {})
+    scenario_key = scenario_keys(experiment)
+    bounds = bound_series(rows, column, plot.get("panels", "none"), scenario_key)
+    bound_stats = {key: {x: (*mean_ci(v), len(v)) for x, v in by_x.items()} for key, by_x in bounds.items()}
+    bound_keys = sorted(bound_stats, key=lambda k: (k[0], k[2], list(curve_labels).index(k[1]) if k[1] in curve_labels else 0))
     with open(csv_path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["panel", "curve", "label", "x", "n", "mean", "ci95", "excluded"])
@@ -252,6 +297,10 @@ def write_summary(experiment, stats, keys, curve_labels, column, x_scale, csv_pa
             for x in sorted(stats[key]):
                 mean, ci, n, excluded = stats[key][x]
                 w.writerow([key[0], key[1], key[2], f"{x:g}", n, f"{mean:.6g}", f"{ci:.6g}", excluded])
+        for key in bound_keys:  # the bound of each scenario and mode: label "upper bound <mode>"
+            for x in sorted(bound_stats[key]):
+                mean, ci, n = bound_stats[key][x]
+                w.writerow([key[0], key[1], f"upper bound {key[2]}", f"{x:g}", n, f"{mean:.6g}", f"{ci:.6g}", 0])
     n_curves = len({k[1] for k in keys})
     n_labels = len({k[2] for k in keys})
     xs = sorted({x for key in keys for x in stats[key]})
@@ -281,10 +330,37 @@ def write_summary(experiment, stats, keys, curve_labels, column, x_scale, csv_pa
         lines.append(f"| {x * x_scale:g} | " + " | ".join(cells) + " |")
     if excluded_total:
         lines += ["", f"{excluded_total} runs without a certified plan (other than no-feasible-start) are left out."]
+    if bound_keys:
+        what = "served count" if column in ("served", "served_percent") else "throughput"
+        lines += ["", f"Upper bound on the {what} (docs/BOUND.md), in the same units: mean ± 95 % CI (n seeds). "
+                  "It depends on the scenario and the mode only, so curves that change only the solver share it.", ""]
+        names = []
+        for panel, curve, duplex in bound_keys:
+            cl = curve_labels.get(curve, curve)
+            names.append(f"{duplex}, {cl}" if cl and n_curves > 1 else duplex)
+        lines.append("| " + xlabel + " | " + " | ".join(names) + " |")
+        lines.append("|---" * (len(names) + 1) + "|")
+        for x in xs:
+            cells = []
+            for key in bound_keys:
+                if x in bound_stats[key]:
+                    mean, ci, n = bound_stats[key][x]
+                    cells.append(f"{fmt(mean)} ± {fmt(ci)} ({n})")
+                else:
+                    cells.append("")
+            lines.append(f"| {x * x_scale:g} | " + " | ".join(cells) + " |")
+    lines += [""] + run_accounting(rows)
     text = "\n".join(lines) + "\n"
     with open(md_path, "w") as f:
         f.write(text)
     return text
+
+
+def plan_label(experiment, row):
+    """"FD", or "FD (paper schedule)" for a named curve with a label."""
+    curve_labels = {c.get("name", ""): c.get("label", c.get("name", "")) for c in experiment.get("curves") or []}
+    cl = curve_labels.get(row["curve"], row["curve"])
+    return f"{row['label']} ({cl})" if cl else row["label"]
 
 
 def plot_trajectory(experiment, rows, sweep_dir, out_png, plan_script):
@@ -301,7 +377,7 @@ def plot_trajectory(experiment, rows, sweep_dir, out_png, plan_script):
         fail(f"no certified plan for seed {seed}", 1)
     scenario = os.path.join(sweep_dir, "runs", chosen[0]["run_id"], "scenario.json")
     plans = [os.path.join(sweep_dir, "runs", r["run_id"], "plan.json") for r in chosen]
-    labels = [r["label"] for r in chosen]  # plot_plan.py adds the served count
+    labels = [plan_label(experiment, r) for r in chosen]  # plot_plan.py adds the served count
     if not os.path.exists(plan_script):
         fail(f"{plan_script} not found (the single-plan plotter draws Fig. 3)", 1)
     cmd = [sys.executable, plan_script, scenario, *plans, "-o", out_png, "--labels", ",".join(labels)]
@@ -328,15 +404,16 @@ def plot_dir(sweep_dir, args):
         lines = [f"### {experiment.get('title', figure)}", ""]
         if experiment.get("paper"):
             lines += [f"Paper: {experiment['paper']}.", ""]
-        lines += [f"Seed {seed}:", "", "| plan | served | served throughput (Mbit) | status |", "|---|---|---|---|"]
+        lines += [f"Seed {seed}:", "", "| plan | served | upper bound | served throughput (Mbit) | status |",
+                  "|---|---|---|---|---|"]
         for r in chosen:
-            lines.append(f"| {r['label']} | {r['served']} / {r['K']} | {float(r['served_throughput_mbit']):.1f} | {r['status']} |")
+            lines.append(f"| {plan_label(experiment, r)} | {r['served']} / {r['K']} | {r.get('upper_bound', '') or '-'} | {float(r['served_throughput_mbit']):.1f} | {r['status']} |")
         text = "\n".join(lines) + "\n"
         with open(md_path, "w") as f:
             f.write(text)
     else:
         stats, keys, curve_labels, column, x_scale = plot_lines(experiment, rows, out_png)
-        text = write_summary(experiment, stats, keys, curve_labels, column, x_scale,
+        text = write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale,
                              os.path.join(fig_dir, f"{figure}-summary.csv"), md_path)
     print(f"wrote {out_png}")
     if args.out:

@@ -92,6 +92,8 @@ ResultRow sample_row(const RunSpec& run, const Experiment& e) {
     r.served = static_cast<int>(run.index % 4);
     r.served_throughput_mbit = 12.5 * run.index + 0.1;
     r.total_throughput_mbit = 1.0 / 3.0 + run.index;
+    r.upper_bound = 3;
+    if (run.index % 3 == 0) r.throughput_upper_bound_mbit = 100.0 / 7.0 + run.index;
   }
   r.status = r.certified ? "converged" : "no-feasible-start";
   r.sca_iterations = static_cast<int>(run.index);
@@ -127,7 +129,9 @@ TEST(Experiment, EveryFigureHasAFileThatParses) {
     EXPECT_FALSE(e.duplexes.empty());
     EXPECT_GE(e.seeds.size(), e.figure == "fig3" ? 1u : 20u);
     const auto runs = enumerate_runs(e);
-    EXPECT_EQ(runs.size(), e.x_texts.size() * e.curves.size() * e.methods.size() * e.duplexes.size() * e.seeds.size());
+    std::size_t curve_methods = 0;  // a curve runs its own methods, or all of them
+    for (const auto& c : e.curves) curve_methods += c.methods.empty() ? e.methods.size() : c.methods.size();
+    EXPECT_EQ(runs.size(), e.x_texts.size() * curve_methods * e.duplexes.size() * e.seeds.size());
     // Every scenario can be generated and every setting applied; the one key the solver
     // adds later (the Figure 4/5 rate threshold) is tolerated until the generator knows it.
     for (const auto& p : check_experiment(e)) {
@@ -163,7 +167,44 @@ TEST(Experiment, FigureSettingsFollowFiguresMd) {
 
   const Experiment fig3 = read_experiment(kSource + "/experiments/fig3.json");
   EXPECT_TRUE(fig3.x_param.empty());
-  EXPECT_EQ(enumerate_runs(fig3).size(), 2u);  // FD and HD, one seed
+  EXPECT_EQ(enumerate_runs(fig3).size(), 4u);  // FD and HD, one seed, our schedule and the paper's
+
+  // The paper's schedule (penalty from the first iteration) runs SCA only, beside every scheme.
+  const Experiment fig5 = read_experiment(kSource + "/experiments/fig5.json");
+  std::size_t paper_runs = 0;
+  for (const auto& run : enumerate_runs(fig5)) {
+    if (fig5.curves[run.curve_index].name != "PU20-paper") continue;
+    ++paper_runs;
+    EXPECT_EQ(run.method, Method::SCA) << run.id;
+    EXPECT_EQ(run_settings(fig5, run).relaxation_iterations, 0) << run.id;
+  }
+  EXPECT_EQ(paper_runs, 10u * 20u);  // 10 cache sizes x 20 seeds, HD
+}
+
+TEST(Experiment, CurveMethodsSelectRunsAndMustBeTheExperimentsOwn) {
+  const Experiment e = experiment_from_json_text(with_field("curves", R"([{"name": "a"}, {"name": "b", "methods": ["fixed-trajectory"]}])"));
+  std::size_t a = 0, b = 0;
+  for (const auto& run : enumerate_runs(e)) {
+    if (run.curve == "b") {
+      ++b;
+      EXPECT_EQ(run.method, Method::FixedTrajectory) << run.id;
+    } else {
+      ++a;
+    }
+  }
+  EXPECT_EQ(a, e.methods.size() * e.duplexes.size() * e.seeds.size() * e.x_texts.size());
+  EXPECT_EQ(b, e.duplexes.size() * e.seeds.size() * e.x_texts.size());
+  // Selecting runs does not change what a run computes: the directory's identity stays.
+  const Experiment all = experiment_from_json_text(with_field("curves", R"([{"name": "a"}, {"name": "b"}])"));
+  EXPECT_EQ(experiment_canonical_json(e), experiment_canonical_json(all));
+
+  EXPECT_NE(problems_of(with_field("curves", R"([{"name": "a", "methods": ["simplex"]}])")).find("curves[0].methods[0]: must be"),
+            std::string::npos);
+  EXPECT_NE(problems_of(with_field("curves", R"([{"name": "a", "methods": []}])")).find("curves[0].methods: must list"),
+            std::string::npos);
+  EXPECT_NE(problems_of(with_field("curves", R"([{"name": "a", "methods": ["sca", "fixed-resources"]}])"))
+                .find("curves[0].methods[1]: \"fixed-resources\" is not one of the experiment's \"methods\""),
+            std::string::npos);
 }
 
 TEST(Experiment, BadFilesGiveErrorsNamingTheField) {
@@ -342,6 +383,7 @@ TEST(Experiment, CsvAndJsonRoundTrip) {
     EXPECT_EQ(back[i].served, rows[i].served);
     EXPECT_EQ(back[i].total_throughput_mbit, rows[i].total_throughput_mbit);  // exact doubles
     EXPECT_EQ(back[i].solve_s, rows[i].solve_s);
+    EXPECT_EQ(back[i].throughput_upper_bound_mbit, rows[i].throughput_upper_bound_mbit);  // exact, or both unset
     const ResultRow j = result_from_json_text(result_to_json_text(rows[i]), "result.json");
     EXPECT_EQ(result_csv_line(j), result_csv_line(rows[i]));
     EXPECT_EQ(j.message, rows[i].message);
@@ -350,6 +392,31 @@ TEST(Experiment, CsvAndJsonRoundTrip) {
   EXPECT_FALSE(rows[1].served_percent().has_value());
   EXPECT_THROW(results_from_csv("figure,run_id\nfig,x\n", "r.csv"), InputError);
   EXPECT_THROW(results_from_csv(csv + "\"unterminated\n", "r.csv"), InputError);
+
+  // Tables and result.json files from before the bound columns still load, with them unset.
+  auto drop_column = [](const std::string& table, const std::string& column) {
+    std::istringstream in(table);
+    std::string line, out;
+    std::size_t at = std::string::npos;
+    while (std::getline(in, line)) {
+      std::vector<std::string> fields;
+      std::string f;
+      for (std::istringstream ls(line); std::getline(ls, f, ',');) fields.push_back(f);
+      if (at == std::string::npos) at = std::find(fields.begin(), fields.end(), column) - fields.begin();
+      fields.erase(fields.begin() + static_cast<std::ptrdiff_t>(at));
+      for (std::size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + fields[i];
+      out += "\n";
+    }
+    return out;
+  };
+  std::vector<ResultRow> plain(rows.begin() + 3, rows.begin() + 5);  // unquoted curve names
+  for (auto& r : plain) r.curve = "c";
+  const std::string old_csv = drop_column(drop_column(results_to_csv(plain), "upper_bound"), "throughput_upper_bound_mbit");
+  const auto old_rows = results_from_csv(old_csv, "old.csv");
+  ASSERT_EQ(old_rows.size(), 2u);
+  EXPECT_FALSE(old_rows[0].upper_bound.has_value());
+  EXPECT_FALSE(old_rows[0].throughput_upper_bound_mbit.has_value());
+  EXPECT_EQ(old_rows[0].served, plain[0].served);
 }
 
 TEST(Experiment, MergeOfShardsEqualsTheWholeSweep) {

@@ -28,6 +28,9 @@ struct ExperimentCurve {
   std::string label;      // legend text (default: name)
   KeyValues set;          // generator overrides (uavrelay generate --set)
   KeyValues solver_set;   // solver settings (uavrelay solve --set)
+  // The experiment's methods this curve runs (empty = all of them): a solver variant such as
+  // the paper's schedule need not be run for every benchmark scheme.
+  std::vector<Method> methods;
 };
 
 struct Experiment {
@@ -105,6 +108,9 @@ struct ResultRow {
   // The upper bound on the served count (docs/BOUND.md); unset when not computed (the
   // solver setting compute_bound = false, or a results file from before the column).
   std::optional<int> upper_bound;
+  // Max-throughput runs: no plan delivers more total (hence served) throughput than this
+  // (Mbit; docs/BOUND.md). Unset for max-served runs and when the bound is not computed.
+  std::optional<double> throughput_upper_bound_mbit;
   std::string status;              // solver status, or "crashed", "killed-timeout", "error"
   int sca_iterations = 0, ipopt_iterations = 0;
   double solve_s = 0;              // the solver's time

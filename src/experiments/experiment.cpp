@@ -192,6 +192,28 @@ void read_x_axis(FieldReader& r, const Json& root, Experiment& e) {
   }
 }
 
+// A list of method names, no duplicates ("methods" or a curve's "methods").
+std::vector<Method> read_method_list(FieldReader& r, const Json& list, const std::string& field) {
+  std::vector<Method> out;
+  if (!r.expect_array(list, field)) return out;
+  if (list.empty()) r.add(field, "must list at least one method (sca, fixed-trajectory, fixed-resources)");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = index_path(field, i);
+    const auto name = r.string(list[i], path);
+    if (!name) continue;
+    try {
+      const Method m = method_from_string(*name);
+      if (std::find(out.begin(), out.end(), m) != out.end())
+        r.add(path, "duplicate method \"" + *name + "\"");
+      else
+        out.push_back(m);
+    } catch (const InputError&) {
+      r.add(path, "must be sca, fixed-trajectory or fixed-resources, got " + Json(*name).dump());
+    }
+  }
+  return out;
+}
+
 // The curves, each with its generator and solver overrides (none: one unnamed curve).
 void read_curves(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* curves = r.member(root, "", "curves", false)) {
@@ -202,7 +224,7 @@ void read_curves(FieldReader& r, const Json& root, Experiment& e) {
         const std::string path = index_path("curves", i);
         const Json& c = (*curves)[i];
         if (!r.expect_object(c, path)) continue;
-        check_known_keys(r, c, path, {"name", "label", "set", "solver_set"});
+        check_known_keys(r, c, path, {"name", "label", "set", "solver_set", "methods"});
         ExperimentCurve curve;
         if (auto name = r.string_member(c, path, "name", true)) {
           curve.name = *name;
@@ -223,6 +245,8 @@ void read_curves(FieldReader& r, const Json& root, Experiment& e) {
           if (has_key(curve.solver_set, own))
             r.add(member_path(member_path(path, "solver_set"), own),
                   "is given by the experiment's \"methods\", \"duplex\" and \"objective\"");
+        if (const Json* methods = r.member(c, path, "methods", false))
+          curve.methods = read_method_list(r, *methods, member_path(path, "methods"));
         e.curves.push_back(std::move(curve));
       }
     }
@@ -231,27 +255,14 @@ void read_curves(FieldReader& r, const Json& root, Experiment& e) {
   }
 }
 
-// The methods, at least one, no duplicates.
+// The methods, at least one, no duplicates; a curve's methods must be among them.
 void read_methods(FieldReader& r, const Json& root, Experiment& e) {
-  if (const Json* methods = r.member(root, "", "methods", true)) {
-    if (r.expect_array(*methods, "methods")) {
-      if (methods->empty()) r.add("methods", "must list at least one method (sca, fixed-trajectory, fixed-resources)");
-      for (std::size_t i = 0; i < methods->size(); ++i) {
-        const std::string path = index_path("methods", i);
-        const auto name = r.string((*methods)[i], path);
-        if (!name) continue;
-        try {
-          const Method m = method_from_string(*name);
-          if (std::find(e.methods.begin(), e.methods.end(), m) != e.methods.end())
-            r.add(path, "duplicate method \"" + *name + "\"");
-          else
-            e.methods.push_back(m);
-        } catch (const InputError&) {
-          r.add(path, "must be sca, fixed-trajectory or fixed-resources, got " + Json(*name).dump());
-        }
-      }
-    }
-  }
+  if (const Json* methods = r.member(root, "", "methods", true)) e.methods = read_method_list(r, *methods, "methods");
+  for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
+    for (std::size_t i = 0; i < e.curves[ci].methods.size(); ++i)
+      if (std::find(e.methods.begin(), e.methods.end(), e.curves[ci].methods[i]) == e.methods.end())
+        r.add(index_path(member_path(index_path("curves", ci), "methods"), i),
+              std::string("\"") + to_string(e.curves[ci].methods[i]) + "\" is not one of the experiment's \"methods\"");
 }
 
 // The duplex modes, at least one, no duplicates.
@@ -413,8 +424,8 @@ void set_seed_count(Experiment& experiment, int count) {
 }
 
 std::string experiment_canonical_json(const Experiment& e) {
-  // Only what decides the result of a run with a given id: not the title, labels, plot or
-  // seed list (the seeds select runs; a run's result does not depend on the others).
+  // Only what decides the result of a run with a given id: not the title, labels, plot,
+  // seed list or curve methods (they select runs; a run's result does not depend on the others).
   Json j;
   j["figure"] = e.figure;
   j["preset"] = e.preset;
@@ -422,6 +433,7 @@ std::string experiment_canonical_json(const Experiment& e) {
   j["x_param"] = e.x_param;
   j["x"] = e.x_texts;
   Json curves = Json::array();
+  // A curve's "methods" selects runs, like the seeds: it is left out too.
   for (const auto& c : e.curves)
     curves.push_back({{"name", c.name}, {"set", key_values_json(c.set)}, {"solver_set", key_values_json(c.solver_set)}});
   j["curves"] = curves;
@@ -442,7 +454,9 @@ std::vector<RunSpec> enumerate_runs(const Experiment& e) {
   std::vector<RunSpec> runs;
   for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)
     for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
-      for (std::size_t mi = 0; mi < e.methods.size(); ++mi)
+      for (std::size_t mi = 0; mi < e.methods.size(); ++mi) {
+        const auto& only = e.curves[ci].methods;
+        if (!only.empty() && std::find(only.begin(), only.end(), e.methods[mi]) == only.end()) continue;
         for (std::size_t di = 0; di < e.duplexes.size(); ++di)
           for (std::uint64_t seed : e.seeds) {
             RunSpec run;
@@ -456,6 +470,7 @@ std::vector<RunSpec> enumerate_runs(const Experiment& e) {
             run.id = make_run_id(run.x, run.curve, run.method, run.duplex, seed);
             runs.push_back(std::move(run));
           }
+      }
   return runs;
 }
 

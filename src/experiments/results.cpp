@@ -108,6 +108,12 @@ bool parse_bool(const std::string& text, const std::string& what) {
   throw InputError({{what, "expected true or false, got \"" + text + "\""}});
 }
 
+// Columns added after results were first committed: a table or result.json without them still
+// reads (the value is then unset).
+bool is_optional_column(const std::string& column) {
+  return column == "upper_bound" || column == "throughput_upper_bound_mbit";
+}
+
 // Field access by column name, as text.
 std::vector<std::string> row_fields(const ResultRow& r) {
   auto opt_int = [](const std::optional<int>& v) { return v ? std::to_string(*v) : std::string(); };
@@ -130,6 +136,7 @@ std::vector<std::string> row_fields(const ResultRow& r) {
           opt_num(r.total_throughput_mbit),
           std::to_string(r.min_served),
           opt_int(r.upper_bound),
+          opt_num(r.throughput_upper_bound_mbit),
           r.status,
           std::to_string(r.sca_iterations),
           std::to_string(r.ipopt_iterations),
@@ -155,6 +162,8 @@ void set_field(ResultRow& r, const std::string& column, const std::string& v, co
   else if (column == "total_throughput_mbit") r.total_throughput_mbit = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
   else if (column == "min_served") r.min_served = static_cast<int>(parse_integer(v, what));
   else if (column == "upper_bound") r.upper_bound = v.empty() ? std::nullopt : std::optional<int>(static_cast<int>(parse_integer(v, what)));
+  else if (column == "throughput_upper_bound_mbit")
+    r.throughput_upper_bound_mbit = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
   else if (column == "status") r.status = v;
   else if (column == "sca_iterations") r.sca_iterations = static_cast<int>(parse_integer(v, what));
   else if (column == "ipopt_iterations") r.ipopt_iterations = static_cast<int>(parse_integer(v, what));
@@ -178,7 +187,7 @@ const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> columns = {
       "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K",
       "certified", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit", "min_served",
-      "upper_bound",
+      "upper_bound", "throughput_upper_bound_mbit",
       "status", "sca_iterations", "ipopt_iterations", "solve_s", "wall_s"};
   return columns;
 }
@@ -214,7 +223,7 @@ std::vector<ResultRow> results_from_csv(const std::string& text, const std::stri
   for (std::size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
   std::vector<InputProblem> problems;
   for (const auto& c : result_columns())
-    if (c != "served_percent" && c != "upper_bound" && !index.count(c)) problems.push_back({source, "CSV: missing column \"" + c + "\""});
+    if (c != "served_percent" && !is_optional_column(c) && !index.count(c)) problems.push_back({source, "CSV: missing column \"" + c + "\""});
   if (!problems.empty()) throw InputError(problems);
   std::vector<ResultRow> rows;
   for (std::size_t line = 1; line < records.size(); ++line) {
@@ -243,7 +252,7 @@ std::string result_to_json_text(const ResultRow& r) {
     else if (c == "certified")
       j[c] = r.certified;
     else if (c == "served" || c == "served_percent" || c == "served_throughput_mbit" || c == "total_throughput_mbit" ||
-             c == "upper_bound")
+             c == "upper_bound" || c == "throughput_upper_bound_mbit")
       j[c] = v.empty() ? Json(nullptr) : Json::parse(v);
     else
       j[c] = v;
@@ -259,7 +268,7 @@ ResultRow result_from_json_text(const std::string& text, const std::string& sour
   for (const auto& c : result_columns()) {
     if (c == "served_percent") continue;
     const auto it = j.find(c);
-    if (it == j.end() && c == "upper_bound") continue;  // optional: results from before the bound
+    if (it == j.end() && is_optional_column(c)) continue;  // results from before the bound columns
     if (it == j.end()) throw InputError({{source, c + ": missing (required field)"}});
     std::string v;
     if (it->is_string())

@@ -179,6 +179,7 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
     row.ipopt_iterations = result.ipopt_iterations;
     row.solve_s = result.solve_s;
     if (result.upper_bound >= 0) row.upper_bound = result.upper_bound;
+    if (result.throughput_upper_bound_mbit >= 0) row.throughput_upper_bound_mbit = result.throughput_upper_bound_mbit;
     if (has_certified_plan(result.status)) {
       // The evaluator decides, again, from the plan alone.
       result.plan.scenario = scenario.name;
