@@ -16,11 +16,14 @@ as 0 when its status is no-feasible-start (the method found no plan serving anyo
 run without a plan (crashed, killed-timeout, error, ...) is left out of the mean and counted
 in the summary's "excluded" column.
 
-Upper bound (docs/BOUND.md): when results.csv has an upper_bound column (the solver computes
-it unless compute_bound = false) and y is served_percent or served, the mean bound over seeds
-is drawn as a dashed curve beside the served curves: one per curve and duplex mode (the bound
-depends on the scenario and the mode, not on the method), in the colour of that mode's first
-served curve.
+Upper bound (docs/BOUND.md): the mean bound over seeds is drawn as a dashed curve beside the
+scheme curves: upper_bound for the served columns, throughput_upper_bound_mbit (max-throughput
+runs) for the throughput columns. One per scenario and duplex mode (the bound depends on the
+scenario and the mode, not on the method or the solver settings, so a curve that changes only
+the solver, like the paper's schedule, shares the bound of the first curve with its
+generator settings), in the colour of that mode's first curve. The Markdown summary has the
+bound as its own table and, last, the runs by status and the share that stopped on a time or
+iteration limit.
 
 Trajectory figures (Fig. 3): the FD and HD plans of the first seed over their scenario, drawn
 by scripts/plot_plan.py.

@@ -36,6 +36,17 @@ if(UAVRELAY_BUILD_PYTHON)
     set_tests_properties(python_${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;UAVRELAY_CLI=$<TARGET_FILE:uavrelay_cli>;UAVRELAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endforeach()
+  # The figure scripts (scripts/plot_sweep.py, scripts/paper_claims.py) on hand-made rows.
+  file(GLOB UAVRELAY_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_*.py)
+  foreach(test_file ${UAVRELAY_SCRIPT_TESTS})
+    get_filename_component(name ${test_file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    add_test(NAME scripts_${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-scripts-${name} ${test_file})
+    set_tests_properties(scripts_${name} PROPERTIES TIMEOUT 120 ENVIRONMENT
+      "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;UAVRELAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endforeach()
   # The quickstart example runs and writes its picture.
   add_test(NAME python_quickstart
            COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/examples/python/quickstart.py
