@@ -260,7 +260,7 @@ def plot_lines(experiment, rows, out_png):
         ax.legend(fontsize=8, loc=plot.get("legend", "best"))
     n_seeds = len({r["seed"] for r in rows})
     fig.suptitle(f"{textwrap.fill(experiment.get('title', experiment.get('figure', '')), 70)}\n"
-                 f"(mean over {n_seeds} seeds, bars: 95 % CI)", fontsize=10)
+                 f"(mean over the seeds of each point, up to {n_seeds}; bars: 95 % CI)", fontsize=10)
     fig.tight_layout()
     fig.savefig(out_png, dpi=150)
     plt.close(fig)
