@@ -250,7 +250,29 @@ TEST(Bound, SaturatedCaseBoundEqualsKAndSolveIsOptimal) {
     EXPECT_EQ(r.upper_bound, 5);
     EXPECT_EQ(r.gap, 0);
     EXPECT_EQ(r.bound_method, "milp");
+    // Max-throughput: every bit of every device arrives, which is the throughput bound, so
+    // the plan is optimal whatever stopped the phase.
+    settings.objective = Objective::MaxThroughput;
+    const SolveResult t = solve(s, settings);
+    ASSERT_TRUE(has_certified_plan(t.status)) << t.message;
+    double all_mbit = 0;
+    for (const Device& device : s.devices) all_mbit += device.data_bits / 1e6;
+    EXPECT_NEAR(t.evaluation.total_throughput_bits / 1e6, all_mbit, 1e-6 * all_mbit) << to_string(d);
+    EXPECT_EQ(t.status, SolveStatus::Optimal) << t.message;
+    EXPECT_LE(t.throughput_gap_mbit, 1e-5 * t.throughput_upper_bound_mbit);
   }
+}
+
+TEST(Bound, MaxThroughputIsOptimalExactlyWhenItsGapIsWithinTheTolerance) {
+  // Cache 60 Mbit holds less than the five devices' 100 Mbit at once. Whatever the plan
+  // delivers, the status says optimal exactly when the throughput gap is within 1e-5.
+  const Scenario s = easy_five(60);
+  Settings settings;
+  settings.objective = Objective::MaxThroughput;
+  const SolveResult t = solve(s, settings);
+  ASSERT_TRUE(has_certified_plan(t.status)) << t.message;
+  EXPECT_EQ(t.status == SolveStatus::Optimal, t.throughput_gap_mbit <= 1e-5 * std::max(1.0, t.throughput_upper_bound_mbit))
+      << t.message;
 }
 
 TEST(Bound, OnlyTheCacheBindsInHalfDuplex) {

@@ -163,7 +163,8 @@ std::string settings_to_json_text(const Settings& settings);
 
 enum class SolveStatus {
   Converged,           // the outer loop met its convergence test; the plan is certified
-  Optimal,             // max-served: the certified plan serves as many as the upper bound
+  Optimal,             // the certified plan reaches the upper bound: max-served, it serves as many;
+                       // max-throughput, its total is within 1e-5 (relative) of the throughput bound
   IterationLimit,      // max_iterations reached; the certified plan of the last point
   TimeLimit,           // time_limit_s reached; the certified plan of the best point so far
   SubproblemFailed,    // Ipopt failed on a subproblem; the certified plan of the last good point

@@ -873,6 +873,9 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
 
 }  // namespace
 
+// Max-throughput is optimal when the certified total is within this relative gap of the bound.
+constexpr double kThroughputOptimalTolerance = 1e-5;
+
 SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
                   const Plan* start, const std::atomic<bool>* stop) {
   if (!settings.compute_bound || !settings.validate().empty())
@@ -900,8 +903,16 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
   }
   if (settings.objective == Objective::MaxThroughput) {
     result.throughput_upper_bound_mbit = upper.throughput_upper_bound_mbit;
-    if (has_certified_plan(result.status))
+    if (has_certified_plan(result.status)) {
       result.throughput_gap_mbit = upper.throughput_upper_bound_mbit - result.evaluation.total_throughput_bits / 1e6;
+      // No plan delivers more, so the phase's own stopping rule (or limit) no longer matters.
+      // The bound carries the evaluator's tolerance allowance (2e-6 relative), hence 1e-5.
+      if (result.throughput_gap_mbit <= kThroughputOptimalTolerance * std::max(1.0, upper.throughput_upper_bound_mbit)) {
+        result.status = SolveStatus::Optimal;
+        result.message += "; optimal: the certified plan delivers the throughput upper bound (" +
+                          upper.throughput_method + ")";
+      }
+    }
   }
   return result;
 }
