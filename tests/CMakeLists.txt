@@ -23,29 +23,21 @@ foreach(f ${UAVRELAY_CLI_TESTS})
   include(${f})
 endforeach()
 
-# Python API tests (tests/python/test_*.py, pytest): one CTest case per file, python_<file>.
-# They import the package from the build tree and run the CLI ($UAVRELAY_CLI) to compare.
+# pytest files, one CTest case per file: tests/python/test_<x>.py (the Python API: they import
+# the package from the build tree and run the CLI, $UAVRELAY_CLI, to compare) as python_<x>,
+# and tests/scripts/test_<x>.py (the figure scripts, on hand-made rows) as scripts_<x>.
 if(UAVRELAY_BUILD_PYTHON)
-  file(GLOB UAVRELAY_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
-  foreach(test_file ${UAVRELAY_PYTHON_TESTS})
-    get_filename_component(name ${test_file} NAME_WE)
-    string(REGEX REPLACE "^test_" "" name ${name})
-    add_test(NAME python_${name}
-             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-${name} ${test_file})
-    set_tests_properties(python_${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;UAVRELAY_CLI=$<TARGET_FILE:uavrelay_cli>;UAVRELAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
-  endforeach()
-  # The figure scripts (scripts/plot_sweep.py, scripts/paper_claims.py) on hand-made rows.
-  file(GLOB UAVRELAY_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_*.py)
-  foreach(test_file ${UAVRELAY_SCRIPT_TESTS})
-    get_filename_component(name ${test_file} NAME_WE)
-    string(REGEX REPLACE "^test_" "" name ${name})
-    add_test(NAME scripts_${name}
-             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-scripts-${name} ${test_file})
-    set_tests_properties(scripts_${name} PROPERTIES TIMEOUT 120 ENVIRONMENT
-      "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;UAVRELAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  foreach(group python scripts)
+    file(GLOB group_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/test_*.py)
+    foreach(test_file ${group_tests})
+      get_filename_component(name ${test_file} NAME_WE)
+      string(REGEX REPLACE "^test_" "" name ${name})
+      add_test(NAME ${group}_${name}
+               COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                       --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-${group}-${name} ${test_file})
+      set_tests_properties(${group}_${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+        "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;UAVRELAY_CLI=$<TARGET_FILE:uavrelay_cli>;UAVRELAY_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    endforeach()
   endforeach()
   # The quickstart example runs and writes its picture.
   add_test(NAME python_quickstart
