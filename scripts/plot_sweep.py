@@ -227,13 +227,17 @@ def plot_lines(experiment, rows, out_png):
             cis = [stats[key][x][1] for x in xs]
             ci_index = curve_names.index(curve) if curve in curve_names else 0
             li = labels.index(label) if len(curves_here) > 1 else labels_all.index(label)
-            if len(curves_here) > 1:
+            if len(curves_here) > 1 and len(labels) <= len(curves_here):
+                # Curves are the main distinction (Figs. 4-9): a colour per curve, a style per scheme.
                 color = f"C{ci_index % 10}"
                 style = LINESTYLES[li % len(LINESTYLES)]
                 marker = MARKERS[li % len(MARKERS)]
             else:
+                # Schemes are (Figs. 10, 11, with a solver-variant curve): a colour per scheme, a
+                # style per curve.
+                li = labels_all.index(label)
                 color = f"C{li % 10}"
-                style = "-"
+                style = "-" if len(curves_here) <= 1 else LINESTYLES[curves_here.index(curve) % len(LINESTYLES)]
                 marker = MARKERS[li % len(MARKERS)]
             ax.errorbar([x * x_scale for x in xs], means, yerr=cis, color=color, linestyle=style, marker=marker,
                         markersize=5, capsize=3, linewidth=1.4,
