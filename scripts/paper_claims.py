@@ -17,7 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_sweep import mean_ci, row_value  # noqa: E402  (one definition of a point's mean)
+from plot_sweep import bound_value, mean_ci, row_value  # noqa: E402  (one definition of a point's mean and bound)
 
 
 def load(results, figure):
@@ -82,12 +82,11 @@ def claims():
         def f(rows):
             sel = [r for r in rows if all(
                 (same_x(r[k], v) if k == "x" else r[k] == v) for k, v in where.items())]
-            key = "upper_bound" if column == pct else "throughput_upper_bound_mbit"
-            by_seed = {}
+            by_seed = {}  # one bound per seed: every scheme of a drop has the same scenario
             for r in sel:
-                if r.get(key, "") not in ("", None):
-                    v = float(r[key])
-                    by_seed[r["seed"]] = 100.0 * v / float(r["K"]) if column == pct else v
+                v = bound_value(r, column)
+                if v is not None:
+                    by_seed[r["seed"]] = v
             if not by_seed:
                 return "-"
             mean, ci = mean_ci(list(by_seed.values()))

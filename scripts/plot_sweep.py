@@ -158,13 +158,18 @@ def method_rank(label):
     return METHOD_ORDER.index(label) if label in METHOD_ORDER else len(METHOD_ORDER)
 
 
+def curve_label_map(experiment):
+    """{curve name: legend label} (the name when the curve has no label)."""
+    return {c.get("name", ""): c.get("label", c.get("name", "")) for c in experiment.get("curves") or [{"name": ""}]}
+
+
 def summarize(experiment, rows, column):
     """{(panel, curve, label): {x: (mean, ci, n, excluded)}} and the order of everything."""
     plot = experiment.get("plot", {})
     panels_by = plot.get("panels", "none")
     curves = experiment.get("curves") or [{"name": ""}]
     curve_names = [c.get("name", "") for c in curves]
-    curve_labels = {c.get("name", ""): c.get("label", c.get("name", "")) for c in curves}
+    curve_labels = curve_label_map(experiment)
     groups = {}
     for row in rows:
         try:
@@ -211,8 +216,8 @@ def plot_lines(experiment, rows, out_png):
     fig, axes = plt.subplots(1, len(panels), figsize=(6.4 * len(panels), 4.8), squeeze=False)
     labels_all = sorted({k[2] for k in keys}, key=method_rank)
     scenario_key = scenario_keys(experiment)
-    bounds = {key: {x: mean_ci(v)[0] for x, v in by_x.items()}
-              for key, by_x in bound_series(rows, column, plot.get("panels", "none"), scenario_key).items()}
+    bound_values = bound_series(rows, column, plot.get("panels", "none"), scenario_key)
+    bounds = {key: {x: mean_ci(v)[0] for x, v in by_x.items()} for key, by_x in bound_values.items()}
     duplex_of = {(r["curve"], r["label"]): r["duplex"].upper() for r in rows}
     for pi, panel in enumerate(panels):
         ax = axes[0][pi]
@@ -268,7 +273,7 @@ def plot_lines(experiment, rows, out_png):
     fig.tight_layout()
     fig.savefig(out_png, dpi=150)
     plt.close(fig)
-    return stats, keys, curve_labels, column, x_scale
+    return stats, keys, curve_labels, column, x_scale, bound_values
 
 
 def fmt(v):
@@ -291,10 +296,8 @@ def run_accounting(rows):
             f"failed: {failed}."]
 
 
-def write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale, csv_path, md_path):
-    plot = experiment.get("plot", {})
-    scenario_key = scenario_keys(experiment)
-    bounds = bound_series(rows, column, plot.get("panels", "none"), scenario_key)
+def write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale, bounds, csv_path, md_path):
+    """bounds: bound_series() of the plot, {(panel, scenario curve, duplex): {x: [bound per seed]}}."""
     bound_stats = {key: {x: (*mean_ci(v), len(v)) for x, v in by_x.items()} for key, by_x in bounds.items()}
     bound_keys = sorted(bound_stats, key=lambda k: (k[0], k[2], list(curve_labels).index(k[1]) if k[1] in curve_labels else 0))
     with open(csv_path, "w", newline="") as f:
@@ -365,8 +368,7 @@ def write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale, 
 
 def plan_label(experiment, row):
     """"FD", or "FD (paper schedule)" for a named curve with a label."""
-    curve_labels = {c.get("name", ""): c.get("label", c.get("name", "")) for c in experiment.get("curves") or []}
-    cl = curve_labels.get(row["curve"], row["curve"])
+    cl = curve_label_map(experiment).get(row["curve"], row["curve"])
     return f"{row['label']} ({cl})" if cl else row["label"]
 
 
@@ -419,8 +421,8 @@ def plot_dir(sweep_dir, args):
         with open(md_path, "w") as f:
             f.write(text)
     else:
-        stats, keys, curve_labels, column, x_scale = plot_lines(experiment, rows, out_png)
-        text = write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale,
+        stats, keys, curve_labels, column, x_scale, bounds = plot_lines(experiment, rows, out_png)
+        text = write_summary(experiment, rows, stats, keys, curve_labels, column, x_scale, bounds,
                              os.path.join(fig_dir, f"{figure}-summary.csv"), md_path)
     print(f"wrote {out_png}")
     if args.out:
