@@ -63,6 +63,12 @@ struct Settings {
   // lambda_k counts as binary when min(lambda_k, 1 - lambda_k) is below this.
   double binary_tolerance = 1e-3;
 
+  // max-throughput (SCA and BFD1/BHD1): before each SCA iteration of the throughput phase,
+  // re-solve the links of the current trajectory as a linear program in which each downlink
+  // slot goes, as a whole, to one device (docs/ALGORITHM.md, "Link assignment"); its point
+  // replaces the SCA point when its true objective is higher. false = SCA steps only.
+  bool throughput_assignment = true;
+
   // ---- Certification (round, fix the served set, re-solve, drop the weakest) ----
   // A served device must get S_k * (1 + served_margin) bits up and down, so that the
   // evaluator's 1e-6 relative tolerance is never what decides.
@@ -190,6 +196,10 @@ struct IterationRecord {
   std::string subproblem_status;  // Ipopt's return status
   int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double approximate_s = 0, solve_s = 0, evaluate_s = 0;  // time of each phase of the iteration
+  // max-throughput: the link assignment LP before this iteration (Settings::throughput_assignment):
+  // its time, and whether its point replaced the SCA point as the expansion point.
+  double assign_s = 0;
+  bool assigned = false;
   double elapsed_s = 0;       // since the solve began
 };
 

@@ -244,6 +244,8 @@ py::dict record_dict(const IterationRecord& r) {
   d["solve_s"] = r.solve_s;
   d["evaluate_s"] = r.evaluate_s;
   d["elapsed_s"] = r.elapsed_s;
+  d["assign_s"] = r.assign_s;
+  d["assigned"] = r.assigned;
   return d;
 }
 

@@ -3,19 +3,15 @@
 // in that slot), solved by COIN-OR CBC, and the LP relaxation of the throughput problem.
 // Every ingredient only enlarges the set of feasible plans, so the optimum of the relaxation is
 // at least what any plan that passes the evaluator achieves. Units: Mbit and Mbit per slot.
-#include <Cbc_C_Interface.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
-#include <memory>
-#include <mutex>
 #include <numeric>
 #include <vector>
 
 #include "bound/reach.hpp"
+#include "lp/linear_program.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
 
@@ -24,6 +20,7 @@ namespace uavrelay {
 namespace {
 
 using bound_detail::Disc;
+using lp::LinearProgram;
 
 // Twice the evaluator's relative tolerance (MODEL.md: 1e-6): every budget, cap and target is
 // loosened by it, so that a plan the evaluator passes by its tolerance is still feasible here.
@@ -157,98 +154,6 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
   }
   return c;
 }
-
-// A linear program in the "columns with bounds, rows with sides" form CBC loads.
-class LinearProgram {
- public:
-  int add_column(double lower, double upper, double objective, bool integer = false) {
-    lower_.push_back(lower);
-    upper_.push_back(upper);
-    objective_.push_back(objective);
-    integer_.push_back(integer);
-    return static_cast<int>(lower_.size()) - 1;
-  }
-  void set_objective(int column, double coefficient) { objective_[column] = coefficient; }
-  // lower <= sum coefficient * column <= upper.
-  void add_row(const std::vector<std::pair<int, double>>& terms, double lower, double upper) {
-    if (terms.empty()) return;
-    const int row = static_cast<int>(row_lower_.size());
-    for (const auto& [column, coefficient] : terms) entries_.push_back({column, row, coefficient});
-    row_lower_.push_back(lower);
-    row_upper_.push_back(upper);
-  }
-
-  struct Outcome {
-    bool proven_optimal = false;
-    bool usable_bound = false;
-    double best_bound = 0;  // a lower bound on the minimum (valid even when not optimal)
-    bool has_incumbent = false;
-    double incumbent = 0;   // the best feasible objective found (MILP)
-  };
-
-  // Minimizes; CBC's calls are serialised (its solver driver keeps static state).
-  // `integer_objective`: every feasible objective value is a whole number, so the search may
-  // stop once the best bound is within 0.99 of the incumbent (their floors then agree).
-  Outcome minimize(double time_limit_s, bool integer_objective = false) const {
-    static std::mutex cbc_mutex;
-    std::lock_guard<std::mutex> lock(cbc_mutex);
-    const int num_columns = static_cast<int>(lower_.size());
-    std::vector<Entry> sorted = entries_;
-    std::sort(sorted.begin(), sorted.end(), [](const Entry& a, const Entry& b) {
-      return a.column != b.column ? a.column < b.column : a.row < b.row;
-    });
-    std::vector<CoinBigIndex> start(num_columns + 1, 0);
-    std::vector<int> index;
-    std::vector<double> value;
-    for (const Entry& e : sorted) {
-      ++start[e.column + 1];
-      index.push_back(e.row);
-      value.push_back(e.coefficient);
-    }
-    for (int j = 0; j < num_columns; ++j) start[j + 1] += start[j];
-    std::unique_ptr<Cbc_Model, void (*)(Cbc_Model*)> model(Cbc_newModel(), Cbc_deleteModel);
-    Cbc_loadProblem(model.get(), num_columns, static_cast<int>(row_lower_.size()), start.data(), index.data(),
-                    value.data(), lower_.data(), upper_.data(), objective_.data(), row_lower_.data(),
-                    row_upper_.data());
-    bool any_integer = false;
-    for (int j = 0; j < num_columns; ++j)
-      if (integer_[j]) { Cbc_setInteger(model.get(), j); any_integer = true; }
-    Cbc_setLogLevel(model.get(), std::getenv("UAVRELAY_CBC_LOG") ? std::atoi(std::getenv("UAVRELAY_CBC_LOG")) : 0);
-    Cbc_setMaximumSeconds(model.get(), std::max(0.01, time_limit_s));
-    if (any_integer && integer_objective) Cbc_setAllowableGap(model.get(), 0.99);
-    Cbc_solve(model.get());
-    Outcome outcome;
-    if (any_integer && Cbc_bestSolution(model.get()) != nullptr) {
-      outcome.has_incumbent = true;
-      outcome.incumbent = Cbc_getObjValue(model.get());
-    }
-    outcome.proven_optimal = Cbc_isProvenOptimal(model.get()) != 0;
-    if (Cbc_isProvenInfeasible(model.get())) {
-      // Infeasible cannot happen (all zero is feasible); treat it as no information.
-      return outcome;
-    }
-    if (outcome.proven_optimal) {
-      outcome.best_bound = any_integer ? std::min(Cbc_getObjValue(model.get()), Cbc_getBestPossibleObjValue(model.get()))
-                                       : Cbc_getObjValue(model.get());
-      outcome.usable_bound = std::isfinite(outcome.best_bound);
-    } else if (any_integer && Cbc_isInitialSolveProvenOptimal(model.get())) {
-      // Stopped by the time limit after the root LP: CBC's best bound is valid.
-      outcome.best_bound = Cbc_getBestPossibleObjValue(model.get());
-      outcome.usable_bound = std::isfinite(outcome.best_bound) && std::abs(outcome.best_bound) < 1e29;
-    }
-    return outcome;
-  }
-
- private:
-  struct Entry {
-    int column, row;
-    double coefficient;
-  };
-  std::vector<double> lower_, upper_, objective_;
-  std::vector<bool> integer_;
-  std::vector<Entry> entries_;
-  std::vector<double> row_lower_, row_upper_;
-};
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

@@ -244,7 +244,8 @@ void check_same_experiment(const SweepOptions& o, const Experiment& e, const fs:
 }
 
 // The finished runs that stay finished (their ids go into `done`): not a failure to retry, and
-// a certified run still has its plan.json.
+// a certified run still has its plan.json, unless scripts/restore_sweep.py rebuilt the run from
+// a committed table (which holds no plans) and marked it so.
 std::vector<ResultRow> kept_results(const SweepOptions& o, const fs::path& dir, const std::string& tag,
                                     std::ostream& log, std::set<std::string>& done) {
   std::vector<std::string> skipped;
@@ -252,7 +253,8 @@ std::vector<ResultRow> kept_results(const SweepOptions& o, const fs::path& dir, 
   std::error_code ec;
   for (auto& row : scan_results(o.dir, &skipped)) {
     if (o.retry_failed && row.is_failure()) continue;  // its result.json goes when it reruns
-    if (row.certified && !fs::exists(dir / "runs" / row.run_id / "plan.json", ec)) {
+    const fs::path run_dir = dir / "runs" / row.run_id;
+    if (row.certified && !fs::exists(run_dir / "plan.json", ec) && !fs::exists(run_dir / "restored", ec)) {
       log << tag << ": " << row.run_id << " is recorded as certified but its plan.json is missing; redone\n";
       continue;
     }

@@ -204,6 +204,8 @@ const std::vector<Record>& settings_records() {
       integer("min_served", &Settings::min_served, at_least(-1, "(-1 = the max-served count)"),
               "max-throughput: serve at least this many devices"),
       flag("allow_fewer", &Settings::allow_fewer, "max-throughput: plan for the best count when min_served cannot be met"),
+      flag("throughput_assignment", &Settings::throughput_assignment,
+           "max-throughput: whole-slot link assignment (an LP) before each throughput iteration"),
       // ---- the SCA outer loop ----
       integer("max_iterations", &Settings::max_iterations, at_least(1), "SCA iterations of the main phase, at most"),
       real("objective_tolerance", &Settings::objective_tolerance, above(0), "converged below this relative change"),

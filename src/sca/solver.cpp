@@ -12,6 +12,7 @@
 #include "sca/formulation.hpp"
 #include "sca/ipm_adapter.hpp"
 #include "sca/ipopt_adapter.hpp"
+#include "sca/link_assignment.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/solve.hpp"
@@ -327,10 +328,34 @@ class Engine {
       }
     }
     rec.evaluate_s = watch.seconds() - rec.approximate_s - rec.solve_s;
+    rec.assign_s = pending_assign_s_;
+    rec.assigned = pending_assigned_;
+    pending_assign_s_ = 0;
+    pending_assigned_ = false;
     rec.elapsed_s = elapsed();
     history_.push_back(rec);
     if (progress_) progress_(rec);
     return step;
+  }
+
+  // The link assignment of the throughput phase (link_assignment.hpp) at the trajectory of
+  // `point`, made exact, with every lambda binary (1 where the bits support it, else 0). The
+  // devices of `keep` must stay served. false: the LP gave nothing.
+  bool assign_links(const SubproblemSpec& spec, const Iterate& point, const std::vector<bool>& keep,
+                    Iterate& out) const {
+    const double left = settings_.time_limit_s > 0 ? deadline() - elapsed() : 10.0;
+    if (left <= 0) return false;
+    LinkAssignment assignment = sca::assign_links(problem_, spec, point, keep, std::min(10.0, left));
+    if (!assignment.ok) return false;
+    out = tighten(std::move(assignment.point), spec);
+    for (double& l : out.lambda)
+      if (l < kRatioReached) l = 0.0;
+    return true;
+  }
+  // Time and outcome of the assignment before the next iteration (its record carries them).
+  void record_assignment(double seconds, bool accepted) {
+    pending_assign_s_ += seconds;
+    pending_assigned_ = pending_assigned_ || accepted;
   }
 
   // The plan a point describes for the devices in `set` (others get nothing, except in
@@ -410,6 +435,8 @@ class Engine {
   int ipopt_iterations_ = 0;
   double deadline_fraction_ = 1.0;
   int served_target_ = -1;
+  double pending_assign_s_ = 0;
+  bool pending_assigned_ = false;
 };
 
 struct Certified {
@@ -444,6 +471,18 @@ Certified certify_once(Engine& engine, const Iterate& start, const std::vector<b
   x = start;
   x.ratio = 1.0;
   x = engine.tighten(x, spec);
+  // A start that leaves a device of the set short (the throughput phase only needs
+  // sum lambda >= N - 1/2) starts from the link assignment that serves the whole set instead,
+  // when there is one: the max-min steps would close the gap slowly, as in the throughput phase.
+  if (throughput && wanted > 0 && x.ratio < kRatioReached && settings.throughput_assignment &&
+      settings.method != Method::FixedResources) {
+    Iterate assigned;
+    if (engine.assign_links(spec, x, set, assigned)) {
+      assigned.ratio = 1.0;
+      assigned = engine.tighten(assigned, spec);
+      if (assigned.ratio > x.ratio) x = std::move(assigned);
+    }
+  }
   if (wanted > 0) {
     PrimalDual warm;
     double previous = -std::numeric_limits<double>::infinity();
@@ -660,6 +699,8 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
   Iterate point = start;
   double previous = -std::numeric_limits<double>::infinity();
   PrimalDual warm;
+  // With the resources fixed (BFD2/BHD2) there is nothing to assign.
+  const bool assign = settings.throughput_assignment && settings.method != Method::FixedResources;
   for (int it = 1; it <= settings.max_iterations; ++it) {
     if (engine.out_of_time()) {
       result.status = SolveStatus::TimeLimit;
@@ -685,6 +726,23 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
         point.p2 = shares.p2;
       }
       point = engine.tighten(point, spec);
+    }
+    // Assign: the links of this trajectory as an LP with whole downlink slots; its point is the
+    // expansion point when it is better for the true objective and keeps enough served.
+    if (assign) {
+      Stopwatch watch;
+      Iterate assigned;
+      bool accepted = false;
+      std::vector<bool> keep(point.lambda.size(), false);  // the devices the point serves
+      for (std::size_t k = 0; k < keep.size(); ++k) keep[k] = active[k] && point.lambda[k] >= 0.5;
+      if (engine.assign_links(spec, point, keep, assigned)) {
+        const double lambda_sum = std::accumulate(assigned.lambda.begin(), assigned.lambda.end(), 0.0);
+        const double now = engine.phase_objective(spec, point);
+        accepted = lambda_sum >= spec.min_served &&
+                   engine.phase_objective(spec, assigned) > now + 1e-9 * std::max(1.0, std::abs(now));
+        if (accepted) point = std::move(assigned);
+      }
+      engine.record_assignment(watch.seconds(), accepted);
     }
     Engine::Step step = engine.iterate(spec, point, "throughput", &warm);
     if (!step.ok) {

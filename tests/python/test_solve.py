@@ -17,7 +17,7 @@ from conftest import PARTIAL_REQUEST, TINY, run_cli
 ARRAYS = ("trajectory", "uplink_bandwidth", "downlink_bandwidth", "uplink_power_w", "downlink_power_w")
 HISTORY_FIELDS = {"iteration", "phase", "objective", "lambda_sum", "penalty", "mu", "served_rounded",
                   "max_violation", "subproblem_status", "ipopt_iterations", "approximate_s", "solve_s",
-                  "evaluate_s", "elapsed_s"}
+                  "evaluate_s", "elapsed_s", "assign_s", "assigned"}
 
 
 def expect_same_plan_as_cli(scenario_path, tmp_path, duplex, *cli_args, **solve_args):
@@ -72,7 +72,8 @@ def test_result_record(tiny_fd):
         assert record["phase"] in ("relax", "penalty", "certify", "throughput")
     assert r.history_csv().splitlines()[0].split(",") == [
         "iteration", "phase", "objective", "lambda_sum", "penalty", "mu", "served_rounded", "max_violation",
-        "subproblem_status", "ipopt_iterations", "approximate_s", "solve_s", "evaluate_s", "elapsed_s"]
+        "subproblem_status", "ipopt_iterations", "approximate_s", "solve_s", "evaluate_s", "elapsed_s",
+        "assign_s", "assigned"]
     assert r.solve_s > 0
 
 

@@ -1,0 +1,44 @@
+// A linear (or mixed-integer) program in the "columns with bounds, rows with sides" form
+// COIN-OR CBC loads; private to the library. Used by the upper bound (src/bound) and by the
+// max-throughput link assignment (src/sca/link_assignment.cpp).
+#pragma once
+
+#include <utility>
+#include <vector>
+
+namespace uavrelay::lp {
+
+class LinearProgram {
+ public:
+  int add_column(double lower, double upper, double objective, bool integer = false);
+  void set_objective(int column, double coefficient) { objective_[column] = coefficient; }
+  // lower <= sum coefficient * column <= upper; a row without terms is not added.
+  void add_row(const std::vector<std::pair<int, double>>& terms, double lower, double upper);
+  int num_columns() const { return static_cast<int>(lower_.size()); }
+
+  struct Outcome {
+    bool proven_optimal = false;
+    bool usable_bound = false;
+    double best_bound = 0;  // a lower bound on the minimum (valid even when not optimal)
+    bool has_incumbent = false;
+    double incumbent = 0;   // the best feasible objective found (MILP)
+    std::vector<double> solution;  // the column values, when proven optimal
+  };
+
+  // Minimizes; CBC's calls are serialised (its solver driver keeps static state).
+  // `integer_objective`: every feasible objective value is a whole number, so the search may
+  // stop once the best bound is within 0.99 of the incumbent (their floors then agree).
+  Outcome minimize(double time_limit_s, bool integer_objective = false) const;
+
+ private:
+  struct Entry {
+    int column, row;
+    double coefficient;
+  };
+  std::vector<double> lower_, upper_, objective_;
+  std::vector<bool> integer_;
+  std::vector<Entry> entries_;
+  std::vector<double> row_lower_, row_upper_;
+};
+
+}  // namespace uavrelay::lp
