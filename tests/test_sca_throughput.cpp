@@ -228,3 +228,33 @@ TEST(Benchmarks, FixedResourcesMaxThroughputFinishesCleanlyWhenSomeDevicesAreUns
 }
 
 }  // namespace
+
+TEST(MaxThroughput, LinkAssignmentIsUsedAndDeliversAtLeastTheStepsAlone) {
+  // Heavy data, so the downlink slots are contended (docs/ALGORITHM.md, "Link assignment").
+  double with_total = 0, without_total = 0;
+  int assigned = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scenario s = small_random(seed, "150", "300");
+    for (Duplex d : {Duplex::FD, Duplex::HD}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " " + to_string(d));
+      Settings settings;
+      settings.duplex = d;
+      settings.objective = Objective::MaxThroughput;
+      const SolveResult with = solve(s, settings);
+      settings.throughput_assignment = false;
+      const SolveResult without = solve(s, settings);
+      expect_valid(s, with);
+      expect_valid(s, without);
+      EXPECT_GE(with.evaluation.served, with.min_served);
+      for (const auto& it : with.history) assigned += it.assigned;
+      for (const auto& it : without.history) EXPECT_FALSE(it.assigned);
+      with_total += with.evaluation.total_throughput_bits / 1e6;
+      without_total += without.evaluation.total_throughput_bits / 1e6;
+      // Measured: higher in all six cases (+1 % to +62 %); the LP is a heuristic step, so
+      // one case may end a little lower, not more than 2 %.
+      EXPECT_GE(with.evaluation.total_throughput_bits, 0.98 * without.evaluation.total_throughput_bits);
+    }
+  }
+  EXPECT_GT(assigned, 0);
+  EXPECT_GT(with_total, 1.05 * without_total);  // measured: 4391 against 3945 Mbit
+}
