@@ -3,7 +3,8 @@
 #   docs/results/figN.csv      the raw rows (one per run; the table RESULTS.md rests on)
 #   docs/results/figN.md       mean ± 95 % CI (n) per point, the bound, the runs by status
 #   docs/figures/figN.png      the plot (uavrelay plot)
-# and then docs/results/claims.md (scripts/paper_claims.py over docs/results).
+# and then docs/results/claims.md (scripts/paper_claims.py over docs/results) and the tables
+# inside docs/RESULTS.md (scripts/embed_tables.py).
 #   bash scripts/publish-figures.sh SWEEPS [FIGURE ...]     (default: every figN in SWEEPS)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,3 +24,4 @@ for f in "${figures[@]}"; do
 done
 /usr/bin/python3 "$here/scripts/paper_claims.py" --results "$here/docs/results" --out "$here/docs/results/claims.md"
 echo "wrote docs/results/claims.md"
+/usr/bin/python3 "$here/scripts/embed_tables.py" "$here/docs/RESULTS.md" "$here/docs/results"

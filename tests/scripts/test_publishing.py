@@ -1,7 +1,9 @@
-"""scripts/restore_sweep.py: a sweep directory rebuilt from its committed table resumes there.
+"""The scripts between sweeps and the docs: restore_sweep.py and embed_tables.py.
 
-A real (tiny) sweep runs once with 1 seed; its table is restored into a new directory, and the
-sweep with 2 seeds then runs only the 4 runs of seed 2 and keeps the restored rows as they were.
+restore_sweep.py: a real (tiny) sweep runs once with 1 seed; its table is restored into a new
+directory, and the sweep with 2 seeds then runs only the 4 runs of seed 2 and keeps the
+restored rows as they were. embed_tables.py: the generated span of RESULTS.md, on hand-made
+tables.
 """
 import csv
 import os
@@ -72,3 +74,21 @@ def test_restore_refuses_a_directory_with_runs_and_unsafe_ids(tmp_path):
     with open(table, "w", newline="") as f:
         f.write("seed\n1\n")
     assert restore_sweep.main([str(table), str(tmp_path / "f")]) == 1  # no run_id column
+
+
+def test_embed_tables_replaces_only_the_generated_span(tmp_path):
+    import embed_tables
+    results = tmp_path / "results"
+    results.mkdir()
+    for n in range(3, 12):
+        (results / f"fig{n}.md").write_text(f"### Fig. {n}: title {n}\n\n| x | y |\n|---|---|\n| 1 | {n} |\n")
+    doc = tmp_path / "RESULTS.md"
+    doc.write_text("# R\n\nprose\n\n### Table: Fig. 3: old\n\nstale\n\n## Raw results\n\nrows\n")
+    assert embed_tables.main([str(doc), str(results)]) == 0
+    text = doc.read_text()
+    assert text.startswith("# R\n\nprose\n\n### Table: Fig. 3: title 3\n")
+    assert "stale" not in text and text.endswith("## Raw results\n\nrows\n")
+    assert text.count("### Table: Fig.") == 9 and "| 1 | 11 |" in text
+    (results / "fig7.md").write_text("no heading\n")
+    assert embed_tables.main([str(doc), str(results)]) == 1
+    assert "| 1 | 11 |" in doc.read_text()  # a failed refresh leaves the file as it was
