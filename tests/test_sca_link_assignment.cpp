@@ -51,19 +51,11 @@ Iterate equal_shares(const Scenario& s, const ScaledProblem& p, const Subproblem
     }
   const LinkState st = link_state(p, x);
   for (int k = 0; k < K; ++k) {
-    double collected = 0, delivered = 0;
     for (int n = 0; n < N; ++n) {
       x.r1[k][n] = x.a1[k][n] * st.phi_uplink[k][n];
       x.r2[k][n] = x.a2[k][n] * st.phi_downlink[k][n];
-      collected += p.slot_s * x.r1[k][n];
     }
-    const double cap = collect_cap(p, k, spec);
-    if (collected > cap)
-      for (double& r : x.r1[k]) r *= cap / collected;
-    collected = std::min(collected, cap);
-    for (int n = 0; n < N; ++n) delivered += p.slot_s * x.r2[k][n];
-    if (delivered > collected)
-      for (double& r : x.r2[k]) r *= collected / delivered;
+    cap_device_bits(p, spec, k, x);
   }
   return x;
 }

@@ -40,6 +40,24 @@ double collect_cap(const ScaledProblem& p, int k, const SubproblemSpec& spec) {
   return std::max(p.data_mbit[k], threshold_bits) * (1.0 + spec.collect_cap_margin);
 }
 
+std::pair<double, double> cap_device_bits(const ScaledProblem& p, const SubproblemSpec& spec, int k, Iterate& x) {
+  double collected = 0, delivered = 0;
+  for (int n = 0; n < p.num_slots; ++n) {
+    collected += p.slot_s * x.r1[k][n];
+    delivered += p.slot_s * x.r2[k][n];
+  }
+  const double cap = collect_cap(p, k, spec);
+  if (collected > cap) {
+    for (double& r : x.r1[k]) r *= cap / collected;
+    collected = cap;
+  }
+  if (delivered > collected) {
+    for (double& r : x.r2[k]) r *= collected / std::max(delivered, 1e-300);
+    delivered = collected;
+  }
+  return {collected, delivered};
+}
+
 ScaledProblem make_scaled_problem(const Scenario& s, Duplex duplex) {
   ScaledProblem p;
   p.num_devices = s.num_devices();

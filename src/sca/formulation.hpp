@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uavrelay/channel.hpp"
@@ -65,6 +66,11 @@ struct LinkState {
   std::vector<std::vector<double>> phi_uplink, phi_downlink;  // [k][n]
 };
 LinkState link_state(const ScaledProblem& problem, const Iterate& point);
+
+// Device k's bits made consistent: its uplink rates scaled down so that X_k <= collect_cap,
+// then its downlink rates so that Y_k <= X_k. Returns {X_k, Y_k} after (Mbit).
+std::pair<double, double> cap_device_bits(const ScaledProblem& problem, const SubproblemSpec& spec, int k,
+                                          Iterate& point);
 
 // What one subproblem optimizes.
 enum class Goal {

@@ -26,20 +26,24 @@ constexpr double kNegligibleMbit = 1e-12;
 constexpr int kRepairRounds = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The share s in [t, 1] of a split slot (a2 = s, p2 = s times the slot's power) that carries
-// the t-th part of what the whole slot carries: s log2(1 + c s) = t log2(1 + c), with c the
-// SNR of the slot's power over the whole band. The left side grows with s: bisection.
+// A share s of a slot (a2 = s, p2 = s times the slot's power) carries s log2(1 + c s) times
+// the slot's full-band bits per log2(1 + c), c the SNR of the slot's power over the whole
+// band. The share in [lo, hi] with scale * s log2(1 + c s) = target (the left side grows
+// with s): bisection, rounded up.
+double share_carrying(double target, double scale, double c, double lo, double hi) {
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (scale * mid * std::log2(1.0 + c * mid) < target ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// The share s in [t, 1] of a split slot that carries the t-th part of what the whole slot
+// carries, s log2(1 + c s) = t log2(1 + c): the device loses nothing by the split.
 double lossless_share(double t, double c) {
   if (t <= 0) return 0;
   if (t >= 1) return 1;
-  const double target = t * std::log2(1.0 + c);
-  double lo = t, hi = 1.0;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid * std::log2(1.0 + c * mid) < target) lo = mid;
-    else hi = mid;
-  }
-  return hi;
+  return share_carrying(t * std::log2(1.0 + c), 1.0, c, t, 1.0);
 }
 
 // What the LP needs of the point: the links of its trajectory at full band, per slot.
@@ -228,18 +232,11 @@ void pack_slots(const ScaledProblem& p, const SubproblemSpec& spec, const SlotCa
     for (int m = 0; m < N; ++m) need += std::max(0.0, bits.down[k][m]);
     for (int n = 0; n < N && need > 1e-12; ++n) {
       if (!p.in_downlink(k, n) || left[n] <= 1e-12 || c.downlink_mbit[n] <= kNegligibleMbit) continue;
-      // A share s of the slot carries full * s log2(1 + c s).
+      // A share s of the slot carries full * s log2(1 + c s) Mbit.
       const double full = c.downlink_mbit[n] / std::log2(1.0 + c.snr[n]);
       const auto carries = [&](double s) { return full * s * std::log2(1.0 + c.snr[n] * s); };
       double share = left[n];
-      if (need < carries(share)) {
-        double lo = 0, hi = share;  // the s < left with carries(s) = need: bisection
-        for (int i = 0; i < 60; ++i) {
-          const double mid = 0.5 * (lo + hi);
-          (carries(mid) < need ? lo : hi) = mid;
-        }
-        share = hi;
-      }
+      if (need < carries(share)) share = share_carrying(need, full, c.snr[n], 0.0, share);
       x.a2[k][n] = share;
       x.p2[k][n] = share * c.power[n];
       need -= std::min(need, carries(share));
@@ -297,8 +294,8 @@ Iterate round_to_point(const ScaledProblem& p, const SubproblemSpec& spec, const
   return x;
 }
 
-// Traces for the devices left out of a slot, and the rates the allocation supports
-// (tighten() then enforces every budget and cap).
+// Traces for the devices left out of a slot, the rates the allocation supports, and each
+// device's caps (tighten() then enforces the budgets the traces may overshoot).
 void finish_slots(const ScaledProblem& p, const SubproblemSpec& spec, Iterate& x) {
   const int K = p.num_devices, N = p.num_slots;
   for (int n = 0; n < N; ++n) {
@@ -317,7 +314,7 @@ void finish_slots(const ScaledProblem& p, const SubproblemSpec& spec, Iterate& x
       }
     }
   }
-  // The rates the new allocation supports (tighten() then enforces every budget and cap).
+  // The rates the new allocation supports.
   const LinkState after = link_state(p, x);
   for (int k = 0; k < K; ++k) {
     if (!spec.active[k]) continue;
@@ -325,20 +322,9 @@ void finish_slots(const ScaledProblem& p, const SubproblemSpec& spec, Iterate& x
       if (p.in_uplink(k, n)) x.r1[k][n] = std::min(x.r1[k][n], x.a1[k][n] * after.phi_uplink[k][n]);
       if (p.in_downlink(k, n)) x.r2[k][n] = x.a2[k][n] * after.phi_downlink[k][n];
     }
-    // A device collects no more than its cap and delivers no more than it collected (a trace
-    // of a device that collected nothing carries nothing).
-    double collected = 0, delivered = 0;
-    for (int n = 0; n < N; ++n) {
-      collected += p.slot_s * x.r1[k][n];
-      delivered += p.slot_s * x.r2[k][n];
-    }
-    const double cap = collect_cap(p, k, spec);
-    if (collected > cap) {
-      for (double& r : x.r1[k]) r *= cap / collected;
-      collected = cap;
-    }
-    if (delivered > collected)
-      for (double& r : x.r2[k]) r *= delivered > 0 ? collected / delivered : 0.0;
+    // No more collected than the cap, no more delivered than collected (a trace of a device
+    // that collected nothing carries nothing).
+    cap_device_bits(p, spec, k, x);
   }
 }
 

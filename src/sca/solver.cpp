@@ -165,22 +165,11 @@ class Engine {
     double worst_ratio = 1.0;
     for (int k = 0; k < K; ++k) {
       if (!spec.active[k]) continue;
-      double collected = 0, delivered = 0;
       for (int n = 0; n < N; ++n) {
         x.r1[k][n] = std::clamp(x.r1[k][n], 0.0, std::max(0.0, x.a1[k][n] * st.phi_uplink[k][n]));
         x.r2[k][n] = std::clamp(x.r2[k][n], 0.0, std::max(0.0, x.a2[k][n] * st.phi_downlink[k][n]));
-        collected += p.slot_s * x.r1[k][n];
-        delivered += p.slot_s * x.r2[k][n];
       }
-      const double cap = collect_cap(p, k, spec);
-      if (collected > cap) {
-        for (int n = 0; n < N; ++n) x.r1[k][n] *= cap / collected;
-        collected = cap;
-      }
-      if (delivered > collected) {
-        for (int n = 0; n < N; ++n) x.r2[k][n] *= collected / std::max(delivered, 1e-300);
-        delivered = collected;
-      }
+      const double delivered = cap_device_bits(p, spec, k, x).second;
       double supported = delivered / (p.data_mbit[k] * (1.0 + spec.served_margin));
       if (p.rate_threshold_mbps > 0)
         for (int n = 0; n < N; ++n)
