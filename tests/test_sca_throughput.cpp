@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "test_support.hpp"
 #include "uavrelay/channel.hpp"
@@ -68,6 +70,7 @@ TEST(MaxThroughput, PartialDeliveriesRaiseTheTotalWhenNotEveryoneCanBeServed) {
     Settings settings;
     settings.objective = Objective::MaxThroughput;
     settings.max_iterations = 20;  // enough to see the gain; convergence is slow (first order)
+    settings.throughput_max_iterations = 20;
     const SolveResult tp = solve(s, settings);
     expect_valid(s, tp);
     EXPECT_GE(tp.evaluation.served, tp.min_served);
@@ -232,7 +235,7 @@ TEST(Benchmarks, FixedResourcesMaxThroughputFinishesCleanlyWhenSomeDevicesAreUns
 TEST(MaxThroughput, LinkAssignmentIsUsedAndDeliversAtLeastTheStepsAlone) {
   // Heavy data, so the downlink slots are contended (docs/ALGORITHM.md, "Link assignment").
   double with_total = 0, without_total = 0;
-  int assigned = 0;
+  int assigned = 0, with_iterations = 0, without_iterations = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const Scenario s = small_random(seed, "150", "300");
     for (Duplex d : {Duplex::FD, Duplex::HD}) {
@@ -240,21 +243,77 @@ TEST(MaxThroughput, LinkAssignmentIsUsedAndDeliversAtLeastTheStepsAlone) {
       Settings settings;
       settings.duplex = d;
       settings.objective = Objective::MaxThroughput;
+      settings.throughput_max_iterations = 80;  // as measured
       const SolveResult with = solve(s, settings);
       settings.throughput_assignment = false;
       const SolveResult without = solve(s, settings);
       expect_valid(s, with);
       expect_valid(s, without);
       EXPECT_GE(with.evaluation.served, with.min_served);
-      for (const auto& it : with.history) assigned += it.assigned;
-      for (const auto& it : without.history) EXPECT_FALSE(it.assigned);
+      for (const auto& it : with.history) {
+        assigned += it.assigned;
+        with_iterations += it.phase == "throughput";
+      }
+      for (const auto& it : without.history) {
+        EXPECT_FALSE(it.assigned);
+        without_iterations += it.phase == "throughput";
+      }
       with_total += with.evaluation.total_throughput_bits / 1e6;
       without_total += without.evaluation.total_throughput_bits / 1e6;
-      // Measured: higher in all six cases (+1 % to +62 %); the LP is a heuristic step, so
+      // Measured: higher in all six cases (+1 % to +15 %); the LP is a heuristic step, so
       // one case may end a little lower, not more than 2 %.
       EXPECT_GE(with.evaluation.total_throughput_bits, 0.98 * without.evaluation.total_throughput_bits);
     }
   }
   EXPECT_GT(assigned, 0);
-  EXPECT_GT(with_total, 1.05 * without_total);  // measured: 4391 against 3945 Mbit
+  // Measured: 4391 against 4204 Mbit (3945 before rescue_worse_stops made the steps alone
+  // monotone), and 224 throughput iterations against 403 (four of the six end on the limit
+  // of 80 without the assignment, two with it).
+  EXPECT_GT(with_total, 1.02 * without_total);
+  EXPECT_LT(with_iterations, without_iterations);
 }
+
+namespace {
+
+// A Newton-step budget of 30 makes the interior-point method stop early at feasible points,
+// some of them below their expansion point (Fig. 11's drop at 5 MHz with K 10; measured:
+// one such stop in the throughput phase). rescue_worse_stops hands those to Ipopt, so that no
+// SCA step of the phase goes down: each throughput iteration ends at least where the
+// previous one did (the assignment is taken only when it is higher), up to the convergence
+// tolerance (1e-4 relative).
+TEST(MaxThroughput, StopsBelowTheirExpansionPointAreRescuedAndThePhaseIsMonotone) {
+  GeneratorRequest req;
+  req.preset = "fig11";
+  req.seed = 1;
+  req.overrides = {{"K", "10"}, {"bandwidth_hz", "5e6"}};
+  const Scenario s = generate_scenario(req);
+  Settings settings;
+  settings.duplex = Duplex::FD;
+  settings.objective = Objective::MaxThroughput;
+  settings.ipm_max_iterations = 30;
+  const SolveResult r = solve(s, settings);
+  expect_valid(s, r);
+  int rescued = 0;
+  double previous = -1;
+  for (const IterationRecord& it : r.history) {
+    if (it.phase != "throughput") continue;
+    rescued += it.subproblem_status.find("below its expansion point") != std::string::npos;
+    EXPECT_GE(it.objective, previous - 1e-4 * std::abs(previous)) << "iteration " << it.iteration;
+    previous = it.objective;
+  }
+  EXPECT_GT(rescued, 0);
+  // The history CSV quotes the statuses, which hold commas: every line has 16 fields.
+  std::istringstream csv(history_to_csv(r.history));
+  std::string line;
+  while (std::getline(csv, line)) {
+    int fields = 1;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      fields += c == ',' && !quoted;
+    }
+    EXPECT_EQ(fields, 16) << line;
+  }
+}
+
+}  // namespace

@@ -46,6 +46,10 @@ struct Settings {
   // ---- The SCA outer loop (Algorithm 1) ----
   // SCA iterations of the main phase (relaxation + penalty), at most.
   int max_iterations = 80;
+  // SCA iterations of the max-throughput phase (Algorithms 3/4), at most. Its steps gain
+  // 1e-4-3e-4 per iteration for a long time on contended drops (Fig. 11 at 5 MHz), so it
+  // gets more than the main phase.
+  int throughput_max_iterations = 200;
   // Converged when the penalty schedule is finished, every lambda is binary within
   // binary_tolerance, and the objective changed by less than this (relative) in one iteration.
   double objective_tolerance = 1e-4;
@@ -68,6 +72,10 @@ struct Settings {
   // slot goes, as a whole, to one device (docs/ALGORITHM.md, "Link assignment"); its point
   // replaces the SCA point when its true objective is higher. false = SCA steps only.
   bool throughput_assignment = true;
+  // max-throughput: an interior-point subproblem stopped by its Newton-step limit at a
+  // feasible point whose true objective is below its expansion point's is re-solved by Ipopt
+  // (docs/ALGORITHM.md, "Stalled subproblems"). false = the stop is taken as it is.
+  bool rescue_worse_stops = true;
 
   // ---- Certification (round, fix the served set, re-solve, drop the weakest) ----
   // A served device must get S_k * (1 + served_margin) bits up and down, so that the

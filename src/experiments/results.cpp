@@ -13,6 +13,7 @@
 #include <set>
 #include <tuple>
 
+#include "model/csv_text.hpp"
 #include "model/json_io.hpp"
 #include "model/text_number.hpp"
 #include "experiments/internals.hpp"
@@ -28,15 +29,6 @@ using json_io::Json;
 
 std::string number_field(double v) { return Json(v).dump(); }  // shortest round-trip text
 
-std::string csv_quote(const std::string& field) {
-  if (field.find_first_of(",\"\n\r") == std::string::npos) return field;
-  std::string out = "\"";
-  for (char c : field) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
 
 // RFC 4180 records (quoted fields may hold commas, quotes and newlines).
 std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& source) {

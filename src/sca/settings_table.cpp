@@ -206,8 +206,12 @@ const std::vector<Record>& settings_records() {
       flag("allow_fewer", &Settings::allow_fewer, "max-throughput: plan for the best count when min_served cannot be met"),
       flag("throughput_assignment", &Settings::throughput_assignment,
            "max-throughput: whole-slot link assignment (an LP) before each throughput iteration"),
+      flag("rescue_worse_stops", &Settings::rescue_worse_stops,
+           "max-throughput: Ipopt re-solves a feasible interior-point stop that is below its expansion point"),
       // ---- the SCA outer loop ----
       integer("max_iterations", &Settings::max_iterations, at_least(1), "SCA iterations of the main phase, at most"),
+      integer("throughput_max_iterations", &Settings::throughput_max_iterations, at_least(1),
+              "SCA iterations of the max-throughput phase, at most"),
       real("objective_tolerance", &Settings::objective_tolerance, above(0), "converged below this relative change"),
       real("time_limit_s", &Settings::time_limit_s, at_least(0, "(0 = none)"), "wall-clock limit of the solve (s)"),
       // ---- the penalty ----

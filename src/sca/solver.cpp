@@ -216,6 +216,21 @@ class Engine {
            !s.solution.x.empty() && s.max_violation <= 1e-6;
   }
 
+  // Max-throughput subproblems (the throughput phase and its certification) whose feasible
+  // interior-point stops below the expansion point are re-solved by Ipopt.
+  bool rescues_worse_stops(const SubproblemSpec& spec) const {
+    const bool throughput = spec.goal == Goal::ThroughputPenalized ||
+                            (spec.goal == Goal::MinRatio && spec.throughput_weight > 0);
+    return throughput && settings_.rescue_worse_stops;
+  }
+  // The true objective of the stop, made exact, is below that of the (exact) expansion point.
+  bool worse_than_expansion(const ConvexSubproblem& subproblem, const SubproblemSpec& spec, const Iterate& point,
+                            const SubproblemSolution& stop) const {
+    const double before = phase_objective(spec, point);
+    const double after = phase_objective(spec, tighten(subproblem.to_iterate(stop.solution.x.data()), spec));
+    return after < before - settings_.objective_tolerance * std::max(1.0, std::abs(before));
+  }
+
   // One SCA iteration: approximate at `point`, solve, evaluate; recorded and reported.
   Step iterate(const SubproblemSpec& spec, const Iterate& point, const std::string& phase, PrimalDual* warm) {
     IterationRecord rec;
@@ -261,6 +276,19 @@ class Engine {
         step.solution = solve_within_deadline(options, nullptr);
         step.solution.iterations += first.iterations;
         step.solution.status += " (after " + first.status + ")";
+      } else if (ipm_feasible && !no_fallback && !out_of_time() && rescues_worse_stops(spec) &&
+                 worse_than_expansion(subproblem, spec, point, step.solution)) {
+        // A stop below its own expansion point (which is feasible for the subproblem) is no
+        // step: the interior-point method stalled near a whole-slot point (docs/ALGORITHM.md,
+        // "Stalled subproblems"). Ipopt re-solves it; the better of the two is kept.
+        SubproblemSolution again = solve_within_deadline(options, nullptr);
+        again.iterations += step.solution.iterations;
+        if (again.usable() || (is_feasible_stop(again) && !worse_than_expansion(subproblem, spec, point, again))) {
+          again.status += " (after " + step.solution.status + ", below its expansion point)";
+          step.solution = std::move(again);
+        } else {
+          step.solution.iterations = again.iterations;
+        }
       }
     } else {
       step.solution = solve_within_deadline(options, warm_fits ? warm : nullptr);
@@ -475,12 +503,25 @@ Certified certify_once(Engine& engine, const Iterate& start, const std::vector<b
   if (wanted > 0) {
     PrimalDual warm;
     double previous = -std::numeric_limits<double>::infinity();
+    // Max-throughput: the best point that serves the whole set, in case a later step (a
+    // subproblem stopped early) leaves the set short again.
+    Iterate best;
+    double best_objective = -std::numeric_limits<double>::infinity();
+    auto remember = [&] {
+      const double objective = engine.phase_objective(spec, x);
+      if (throughput && x.ratio >= kRatioReached && objective > best_objective) {
+        best = x;
+        best_objective = objective;
+      }
+    };
+    remember();
     for (int it = 0; it < settings.certify_iterations && !engine.out_of_time(); ++it) {
       if (x.ratio >= kRatioReached && !throughput) break;
       const double ratio_before = x.ratio;
       Engine::Step step = engine.iterate(spec, x, "certify", &warm);
       if (!step.ok) break;
       x = step.next;
+      remember();
       const double objective = engine.phase_objective(spec, x);
       const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
       previous = objective;
@@ -491,6 +532,8 @@ Certified certify_once(Engine& engine, const Iterate& start, const std::vector<b
       const int left = settings.certify_iterations - it - 1;
       if (x.ratio < kRatioReached && x.ratio + gain * left < kRatioReached) break;
     }
+    if (!best.q.empty() && (x.ratio < kRatioReached || engine.phase_objective(spec, x) < best_objective))
+      x = std::move(best);
   }
   Certified out;
   if (x.ratio < kRatioReached && wanted > 0) return out;
@@ -690,7 +733,7 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
   PrimalDual warm;
   // With the resources fixed (BFD2/BHD2) there is nothing to assign.
   const bool assign = settings.throughput_assignment && settings.method != Method::FixedResources;
-  for (int it = 1; it <= settings.max_iterations; ++it) {
+  for (int it = 1; it <= settings.throughput_max_iterations; ++it) {
     if (engine.out_of_time()) {
       result.status = SolveStatus::TimeLimit;
       result.message = engine.stop_reason() + " in the throughput phase";
