@@ -29,7 +29,6 @@ using json_io::Json;
 
 std::string number_field(double v) { return Json(v).dump(); }  // shortest round-trip text
 
-
 // RFC 4180 records (quoted fields may hold commas, quotes and newlines).
 std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& source) {
   std::vector<std::vector<std::string>> records;

@@ -507,22 +507,21 @@ Certified certify_once(Engine& engine, const Iterate& start, const std::vector<b
     // subproblem stopped early) leaves the set short again.
     Iterate best;
     double best_objective = -std::numeric_limits<double>::infinity();
-    auto remember = [&] {
-      const double objective = engine.phase_objective(spec, x);
+    auto remember = [&](double objective) {
       if (throughput && x.ratio >= kRatioReached && objective > best_objective) {
         best = x;
         best_objective = objective;
       }
     };
-    remember();
+    remember(engine.phase_objective(spec, x));
     for (int it = 0; it < settings.certify_iterations && !engine.out_of_time(); ++it) {
       if (x.ratio >= kRatioReached && !throughput) break;
       const double ratio_before = x.ratio;
       Engine::Step step = engine.iterate(spec, x, "certify", &warm);
       if (!step.ok) break;
       x = step.next;
-      remember();
       const double objective = engine.phase_objective(spec, x);
+      remember(objective);
       const double change = std::abs(objective - previous) / std::max(1.0, std::abs(objective));
       previous = objective;
       if (throughput && x.ratio >= kRatioReached && change < settings.objective_tolerance) break;
