@@ -1,9 +1,10 @@
 // Experiments: the paper's figures as sweeps (docs/EXPERIMENTS.md).
 //
-// An experiment file ("uavrelay-experiment/1") names a generator preset, an x-axis parameter
-// and its values, the curves (generator and/or solver settings per curve), the methods, the
-// duplex modes, the objective, the seeds and the solver settings. Every (x value, curve,
-// method, duplex, seed) is one run: generate the scenario, solve, evaluate. A run is kept in
+// An experiment file ("uavrelay-experiment/1") names a generator preset or scenario files, an
+// x-axis parameter and its values, the curves (generator, scenario and/or solver settings per
+// curve), the methods, the duplex modes, the objective, the seeds and the solver settings.
+// Every (x value, curve, method, duplex, seed) is one run: generate the scenario (or read the
+// seed's scenario file and apply the fields), solve, evaluate. A run is kept in
 // DIR/runs/<run id>/ (scenario.json, plan.json when certified, result.json = its result row),
 // and DIR/results.csv is the table of every finished run.
 #pragma once
@@ -26,20 +27,50 @@ using KeyValues = std::vector<std::pair<std::string, std::string>>;
 struct ExperimentCurve {
   std::string name;       // used in run ids and the CSV ("" = the single default curve)
   std::string label;      // legend text (default: name)
-  KeyValues set;          // generator overrides (uavrelay generate --set)
-  KeyValues solver_set;   // solver settings (uavrelay solve --set)
+  KeyValues set;          // generator overrides or scenario fields (solver settings given here go to solver_set)
+  KeyValues solver_set;   // solver settings (as the solver's settings table names them)
   // The experiment's methods this curve runs (empty = all of them): a solver variant such as
   // the paper's schedule need not be run for every benchmark scheme.
   std::vector<Method> methods;
 };
 
+// Where an experiment parameter (x.param) goes: the generator (preset experiments), the
+// scenario files read (experiments on scenario files), or the solver settings.
+enum class ParamTarget { Generator, Scenario, Solver };
+
+// A scenario file an experiment reads instead of a preset ("scenario" or "scenarios").
+struct ExperimentScenarioFile {
+  std::string field;      // the experiment field naming it: "scenario" or "scenarios[2]"
+  std::string path;       // as the experiment file spells it
+  std::string read_from;  // the file read: a relative path is taken from the experiment file's folder
+  std::string text;       // its content, as read
+  std::string hash;       // "fnv1a64:<16 hex digits>" of `text`: a file changed under a sweep is detected
+};
+
+// A field of a scenario file that an experiment on scenario files may set (x.param, "set",
+// a curve's "set"): its dotted path in the file ("uav.cache_mbit"; "devices.data_mbit" sets
+// every device's), the generator key spelling it also accepts ("cache_mbit"; "" = none).
+struct ScenarioField {
+  std::string path;
+  std::string alias;
+  std::string meaning;
+};
+const std::vector<ScenarioField>& scenario_fields();
+
 struct Experiment {
   std::string figure;       // "fig4": the CSV's figure column
   std::string title;
-  std::string preset;       // generator preset
-  KeyValues set;            // generator overrides for every run (before curve and x)
-  // The x axis: a generator key and its values; x_param empty = no x axis (one point).
+  std::string preset;       // generator preset ("" when the experiment reads scenario files)
+  // The scenario files read instead of a preset: run seed s reads the s-th file (one drop
+  // each, seeds 1..count by default). Empty for a preset experiment.
+  std::vector<ExperimentScenarioFile> scenario_files;
+  // Generator overrides (or scenario fields) for every run, before the curve's and x; solver
+  // settings given here are moved to solver_set.
+  KeyValues set;
+  // The x axis: a generator key, a scenario field (experiments on scenario files) or a solver
+  // setting, and its values; x_param empty = no x axis (one point).
   std::string x_param;
+  ParamTarget x_target = ParamTarget::Generator;
   std::vector<double> x_values;
   std::vector<std::string> x_texts;  // the values as passed to the generator ("5000000")
   std::vector<ExperimentCurve> curves;  // at least one
@@ -89,6 +120,16 @@ std::vector<RunSpec> enumerate_runs(const Experiment& experiment);
 // The generator request and solver settings of one run.
 GeneratorRequest run_generator_request(const Experiment& experiment, const RunSpec& run);
 Settings run_settings(const Experiment& experiment, const RunSpec& run);
+// The scenario of one run: generated from the preset, or the run seed's scenario file with
+// the experiment's, the curve's and x's scenario fields applied and validated again. Throws
+// InputError (paths as in the scenario file).
+Scenario run_scenario(const Experiment& experiment, const RunSpec& run);
+// The experiment as a sweep folder records it (DIR/experiment.json): the file's text, except
+// that scenario files are named by their copies "scenarios/<n>-<name>" in the folder (the
+// paths as given are kept in "_scenario_files_as_given").
+std::string experiment_record_json_text(const Experiment& experiment);
+// Writes DIR/experiment.json and the copies of the scenario files it names (the copies first).
+void write_experiment_record(const Experiment& experiment, const std::string& dir);
 // Generates the scenario of every (x, curve) pair for the first seed and builds every run's
 // settings: every problem, each naming the experiment field (empty = ready to sweep).
 std::vector<InputProblem> check_experiment(const Experiment& experiment);

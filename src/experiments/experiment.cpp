@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <set>
 
 #include "model/json_io.hpp"
+#include "model/text_number.hpp"
 #include "experiments/internals.hpp"
 #include "uavrelay/experiment.hpp"
 
@@ -139,7 +141,7 @@ void read_header(FieldReader& r, const Json& root, Experiment& e) {
                           Json(e.figure).dump());
   }
   if (auto title = r.string_member(root, "", "title", false)) e.title = *title;
-  if (auto preset = r.string_member(root, "", "preset", true)) {
+  if (auto preset = r.string_member(root, "", "preset", false)) {  // none: read_scenario_files says so
     e.preset = *preset;
     const auto presets = generator_presets();
     if (std::find(presets.begin(), presets.end(), e.preset) == presets.end()) {
@@ -158,7 +160,8 @@ void read_x_axis(FieldReader& r, const Json& root, Experiment& e) {
       check_known_keys(r, *x, "x", {"param", "values", "label", "scale"});
       if (auto param = r.string_member(*x, "x", "param", true)) {
         e.x_param = *param;
-        if (e.x_param.empty()) r.add("x.param", "must be a generator key (docs/FILES.md), got \"\"");
+        if (e.x_param.empty())
+          r.add("x.param", "must name a generator key, a scenario field or a solver setting, got \"\"");
       }
       if (const Json* values = r.member(*x, "x", "values", true)) {
         if (r.expect_array(*values, "x.values")) {
@@ -388,6 +391,242 @@ void read_plot(FieldReader& r, const Json& root, Experiment& e) {
 
 }  // namespace
 
+// ---- Experiments on scenario files, and parameters of any kind (docs/EXPERIMENTS.md) ----
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// More scenario files than this in one experiment is a mistake (a glob gone wrong).
+constexpr std::size_t kMaxScenarioFiles = 10000;
+
+// FNV-1a, 64 bits: enough to tell that a file changed (not a defence against forgery).
+std::string content_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+const ScenarioField* find_scenario_field(const std::string& name) {
+  for (const auto& f : scenario_fields())
+    if (f.path == name || (!f.alias.empty() && f.alias == name)) return &f;
+  return nullptr;
+}
+
+bool is_generator_key(const std::string& name) {
+  for (const auto& [key, meaning] : generator_keys())
+    if (key == name) return true;
+  return false;
+}
+
+bool is_solver_setting(const std::string& name) {
+  for (const auto& s : settings_table())
+    if (s.name == name) return true;
+  return false;
+}
+
+// Solver settings an experiment gives by its own fields, never as a setting.
+std::string own_field_problem(const std::string& key) {
+  if (key == "duplex" || key == "method" || key == "objective")
+    return "is given by the experiment's \"methods\", \"duplex\" and \"objective\"";
+  return "";
+}
+
+// The message for a parameter that is none of what the experiment accepts.
+std::string unknown_parameter_message(const std::string& name, bool scenario_files) {
+  std::string settings;
+  for (const auto& s : settings_table()) settings += (settings.empty() ? "" : ", ") + s.name;
+  if (scenario_files) {
+    std::string fields;
+    for (const auto& f : scenario_fields())
+      fields += (fields.empty() ? "" : ", ") + f.path + (f.alias.empty() ? "" : " (" + f.alias + ")");
+    return "unknown parameter " + Json(name).dump() + ": neither a scenario field (" + fields +
+           ") nor a solver setting (" + settings + ")" +
+           (is_generator_key(name) ? "; it is a generator key, and this experiment reads scenario files, not a preset"
+                                   : "");
+  }
+  std::string keys;
+  for (const auto& [key, meaning] : generator_keys()) keys += (keys.empty() ? "" : ", ") + key;
+  return "unknown parameter " + Json(name).dump() + ": neither a generator key (" + keys + ") nor a solver setting (" +
+         settings + ")";
+}
+
+// One scenario file: read (a relative path from `base`) and checked by the scenario reader.
+void read_one_scenario_file(FieldReader& r, const std::string& given, const std::string& field, const fs::path& base,
+                            Experiment& e) {
+  if (given.empty()) {
+    r.add(field, "must name a scenario file, got \"\"");
+    return;
+  }
+  ExperimentScenarioFile file;
+  file.field = field;
+  file.path = given;
+  const fs::path p(given);
+  file.read_from = (p.is_absolute() ? p : base / p).lexically_normal().string();
+  for (const auto& other : e.scenario_files)
+    if (other.read_from == file.read_from) {
+      r.add(field, "the same file as " + other.field + " (" + file.read_from + ")");
+      return;
+    }
+  try {
+    file.text = json_io::read_text_file(file.read_from);
+  } catch (const InputError& error) {
+    for (const auto& problem : error.problems()) r.add(field, problem.to_string());
+    return;
+  }
+  try {
+    (void)scenario_from_json_text(file.text);
+  } catch (const InputError& error) {
+    for (const auto& problem : error.problems()) r.add(field, "in " + file.read_from + ": " + problem.to_string());
+    return;
+  }
+  file.hash = content_hash(file.text);
+  e.scenario_files.push_back(std::move(file));
+}
+
+// Exactly one of "preset", "scenario" (one file) and "scenarios" (a list of files). Relative
+// file paths are taken from the folder of `source` (the experiment file).
+void read_scenario_files(FieldReader& r, const Json& root, Experiment& e, const std::string& source) {
+  const bool has_preset = root.contains("preset"), has_one = root.contains("scenario"),
+             has_list = root.contains("scenarios");
+  if (!has_preset && !has_one && !has_list) {
+    r.add("preset", "missing: give a generator preset, or scenario files as \"scenario\": \"FILE\" or "
+                    "\"scenarios\": [\"FILE\", ...]");
+    return;
+  }
+  if (has_one && has_preset) r.add("scenario", "give one of \"preset\", \"scenario\" and \"scenarios\", not several");
+  if (has_list && (has_preset || has_one))
+    r.add("scenarios", "give one of \"preset\", \"scenario\" and \"scenarios\", not several");
+  if (has_preset) return;
+  fs::path base = source.empty() ? fs::path() : fs::path(source).parent_path();
+  if (base.empty()) base = ".";
+  if (has_one) {
+    if (auto given = r.string_member(root, "", "scenario", true)) read_one_scenario_file(r, *given, "scenario", base, e);
+    return;
+  }
+  const Json& list = root["scenarios"];
+  if (!r.expect_array(list, "scenarios")) return;
+  if (list.empty()) r.add("scenarios", "must list at least one scenario file");
+  if (list.size() > kMaxScenarioFiles) {
+    r.add("scenarios", "lists " + std::to_string(list.size()) + " files; at most " +
+                           std::to_string(kMaxScenarioFiles) + " (one run seed each)");
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field = index_path("scenarios", i);
+    if (auto given = r.string(list[i], field)) read_one_scenario_file(r, *given, field, base, e);
+  }
+}
+
+// With scenario files, run seed s is the s-th file: seeds 1..count by default, and a seed
+// that names no file is refused (a fixed scenario has nothing random to draw, so more seeds
+// would only repeat the same run and shrink the confidence intervals falsely).
+std::string scenario_seed_problem(const Experiment& e, std::uint64_t seed) {
+  const std::size_t n = e.scenario_files.size();
+  if (seed >= 1 && seed <= n) return "";
+  return "seed " + std::to_string(seed) + " names no scenario file: seed s runs the s-th file, and the experiment gives " +
+         std::to_string(n) + " (a fixed scenario has nothing random: another seed would repeat the same run)";
+}
+
+void read_scenario_seeds(FieldReader& r, const Json& root, Experiment& e) {
+  if (e.scenario_files.empty()) return;
+  const Json* seeds = root.contains("seeds") ? &root["seeds"] : nullptr;
+  if (!seeds) {
+    set_seed_count(e, static_cast<int>(e.scenario_files.size()));
+    return;
+  }
+  for (std::size_t i = 0; i < e.seeds.size(); ++i) {
+    const std::string problem = scenario_seed_problem(e, e.seeds[i]);
+    if (problem.empty()) continue;
+    if (seeds->is_array()) {
+      r.add(index_path("seeds", i), problem);
+    } else {
+      r.add("seeds", "must be <= " + std::to_string(e.scenario_files.size()) + ": " + problem);
+      break;
+    }
+  }
+}
+
+// Moves the solver settings of a "set" object (the experiment's or a curve's) to its
+// solver_set, checking each value; what stays must be a generator key (preset experiments,
+// checked by the generator later) or a scenario field (checked here).
+void move_solver_keys(FieldReader& r, KeyValues& set, KeyValues& solver_set, const std::string& set_path,
+                      const std::string& solver_path, bool scenario_files) {
+  KeyValues kept;
+  for (auto& [key, value] : set) {
+    const std::string path = member_path(set_path, key);
+    const bool data_key = scenario_files ? find_scenario_field(key) != nullptr : is_generator_key(key);
+    if (data_key || !is_solver_setting(key)) {
+      if (!data_key && scenario_files) r.add(path, unknown_parameter_message(key, true));
+      kept.emplace_back(key, value);
+      continue;
+    }
+    if (const std::string own = own_field_problem(key); !own.empty()) {
+      r.add(path, own);
+    } else if (key == "time_limit_s" && set_path == "set") {
+      r.add(path, "use solver.time_limit_s");
+    } else if (has_key(solver_set, key)) {
+      r.add(path, "also given as " + member_path(solver_path, key) + "; give it once");
+    } else {
+      Settings check;
+      try {
+        apply_setting(check, key, value);
+        solver_set.emplace_back(key, value);
+      } catch (const InputError& error) {
+        for (const auto& problem : error.problems()) r.add(path, problem.message);
+      }
+    }
+  }
+  set = std::move(kept);
+}
+
+// Where x.param goes (generator key, scenario field or solver setting), and the solver
+// settings of every "set" moved to the solver_set beside it.
+void route_parameters(FieldReader& r, Experiment& e) {
+  const bool files = !e.scenario_files.empty();
+  if (!e.x_param.empty()) {
+    if (!files && is_generator_key(e.x_param)) {
+      e.x_target = ParamTarget::Generator;
+    } else if (files && find_scenario_field(e.x_param)) {
+      e.x_target = ParamTarget::Scenario;
+    } else if (is_solver_setting(e.x_param)) {
+      e.x_target = ParamTarget::Solver;
+      if (const std::string own = own_field_problem(e.x_param); !own.empty()) r.add("x.param", own);
+    } else {
+      r.add("x.param", unknown_parameter_message(e.x_param, files));
+    }
+  }
+  move_solver_keys(r, e.set, e.solver_set, "set", "solver.set", files);
+  for (std::size_t ci = 0; ci < e.curves.size(); ++ci) {
+    ExperimentCurve& c = e.curves[ci];
+    const std::string path = index_path("curves", ci);
+    // (the curve's "set" holding x.param as spelled is read_curves' error)
+    if (e.x_target == ParamTarget::Solver && has_key(c.solver_set, e.x_param))
+      r.add(member_path(member_path(path, "solver_set"), e.x_param),
+            "is the x axis parameter (x.param); a curve may not set it");
+    move_solver_keys(r, c.set, c.solver_set, member_path(path, "set"), member_path(path, "solver_set"), files);
+    if (e.x_param.empty()) continue;
+    if (e.x_target == ParamTarget::Scenario) {
+      const ScenarioField* x = find_scenario_field(e.x_param);
+      for (const auto& [key, value] : c.set)
+        if (key != e.x_param && find_scenario_field(key) == x)
+          r.add(member_path(member_path(path, "set"), key),
+                "is the x axis parameter (x.param " + Json(e.x_param).dump() + "); a curve may not set it");
+    }
+  }
+}
+
+// Defined with run_scenario (end of the file), used by check_experiment.
+void check_scenario_file_runs(const Experiment& e, std::vector<InputProblem>& problems);
+void check_solver_axis(const Experiment& e, std::vector<InputProblem>& problems);
+
+}  // namespace
+
 Experiment experiment_from_json_text(const std::string& text, const std::string& source) {
   const Json root = json_io::parse_json_text(text, source);
   FieldReader r;
@@ -398,18 +637,21 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
     throw InputError(r.listed_problems());
   }
   check_known_keys(r, root, "",
-                   {"format", "figure", "title", "preset", "set", "x", "curves", "methods", "duplex", "objective",
-                    "seeds", "solver", "plot"});
+                   {"format", "figure", "title", "preset", "scenario", "scenarios", "set", "x", "curves", "methods",
+                    "duplex", "objective", "seeds", "solver", "plot"});
   r.check_format(root, kFormat);
   read_header(r, root, e);
+  read_scenario_files(r, root, e, source);
   read_x_axis(r, root, e);
   read_curves(r, root, e);
   read_methods(r, root, e);
   read_duplexes(r, root, e);
   read_objective(r, root, e);
   read_seeds(r, root, e);
+  read_scenario_seeds(r, root, e);
   read_solver(r, root, e);
   read_plot(r, root, e);
+  route_parameters(r, e);
   if (r.has_problems()) throw InputError(r.listed_problems());
   return e;
 }
@@ -447,6 +689,11 @@ std::string experiment_canonical_json(const Experiment& e) {
   j["time_limit_s"] = e.time_limit_s;
   j["kill_after_s"] = e.kill_after_s;
   j["solver_set"] = key_values_json(e.solver_set);
+  if (!e.scenario_files.empty()) {  // their content, not their paths: a sweep folder keeps copies
+    Json hashes = Json::array();
+    for (const auto& f : e.scenario_files) hashes.push_back(f.hash);
+    j["scenario_files"] = hashes;
+  }
   return j.dump();
 }
 
@@ -505,7 +752,7 @@ GeneratorRequest run_generator_request(const Experiment& e, const RunSpec& run) 
   request.overrides = e.set;
   const ExperimentCurve& curve = e.curves.at(run.curve_index);
   request.overrides.insert(request.overrides.end(), curve.set.begin(), curve.set.end());
-  if (!e.x_param.empty()) request.overrides.emplace_back(e.x_param, run.x);
+  if (!e.x_param.empty() && e.x_target == ParamTarget::Generator) request.overrides.emplace_back(e.x_param, run.x);
   return request;
 }
 
@@ -517,6 +764,7 @@ Settings run_settings(const Experiment& e, const RunSpec& run) {
   s.time_limit_s = e.time_limit_s;
   for (const auto& [k, v] : e.solver_set) apply_setting(s, k, v);
   for (const auto& [k, v] : e.curves.at(run.curve_index).solver_set) apply_setting(s, k, v);
+  if (!e.x_param.empty() && e.x_target == ParamTarget::Solver) apply_setting(s, e.x_param, run.x);
   return s;
 }
 
@@ -526,8 +774,9 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
     problems.push_back({"seeds", "no seeds"});
     return problems;
   }
+  check_scenario_file_runs(e, problems);
   // Generator: every (x, curve) for the first seed; a problem names the field that set the key.
-  for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)
+  for (std::size_t xi = 0; xi < e.x_texts.size() && e.scenario_files.empty(); ++xi)
     for (std::size_t ci = 0; ci < e.curves.size(); ++ci) {
       RunSpec run;
       run.x_index = xi, run.curve_index = ci, run.x = e.x_texts[xi], run.seed = e.seeds.front();
@@ -582,14 +831,223 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
         } catch (const std::exception& error) {
           problems.push_back({"solver", error.what()});
         }
-        for (const auto& bad : s.validate()) {
+        // (with a solver setting as x, check_solver_axis validates the settings with each x)
+        for (const auto& bad : e.x_target == ParamTarget::Solver ? std::vector<std::string>{} : s.validate()) {
           InputProblem p{"solver", bad};
           if (std::none_of(problems.begin(), problems.end(),
                            [&](const InputProblem& o) { return o.path == p.path && o.message == p.message; }))
             problems.push_back(p);
         }
       }
+  check_solver_axis(e, problems);
   return problems;
+}
+
+// ---- The runs of experiments on scenario files ----
+
+const std::vector<ScenarioField>& scenario_fields() {
+  static const std::vector<ScenarioField> fields = {
+      {"slots", "N", "number of slots N (every device window must stay inside it)"},
+      {"slot_s", "", "slot length delta (s)"},
+      {"uav.altitude_m", "altitude_m", "UAV altitude H (m)"},
+      {"uav.max_speed_mps", "max_speed_mps", "UAV maximum speed V (m/s)"},
+      {"uav.power_dbm", "uav_power_dbm", "UAV power cap P_U (dBm)"},
+      {"uav.cache_mbit", "cache_mbit", "UAV cache C (Mbit)"},
+      {"channel.bandwidth_hz", "bandwidth_hz", "bandwidth B (Hz); the file's noise_dbm stays as written"},
+      {"channel.noise_dbm", "noise_dbm", "noise power over B (dBm)"},
+      {"channel.ref_gain_db", "ref_gain_db", "channel gain at 1 m omega_0 (dB)"},
+      {"channel.pathloss_exponent", "pathloss_exponent", "path-loss exponent alpha"},
+      {"channel.rsi_db", "rsi_db", "residual self-interference rho_RSI (dB)"},
+      {"channel.rician_k_db", "rician_k_db", "Rician factor G (dB; simulation only)"},
+      {"channel.rate_threshold_mbps", "rate_threshold_mbps", "minimum uplink rate of a served device (Mbit/s)"},
+      {"devices.data_mbit", "", "S_k of every device (Mbit)"},
+      {"devices.power_dbm", "device_power_dbm", "power cap P_k of every device (dBm)"},
+  };
+  return fields;
+}
+
+namespace {
+
+// One scenario field a run sets, and the experiment field that sets it.
+struct FieldSetting {
+  const ScenarioField* field;
+  std::string value;
+  std::string origin;  // "set.cache_mbit", "curves[1].set.uav.power_dbm", "x.values[2]"
+};
+
+// The scenario fields of one (curve, x) in the order they apply: the experiment's, the
+// curve's, then x (a later one wins).
+std::vector<FieldSetting> scenario_field_settings(const Experiment& e, std::size_t curve_index, std::size_t x_index,
+                                                  const std::string& x) {
+  std::vector<FieldSetting> out;
+  for (const auto& [k, v] : e.set)
+    if (const ScenarioField* f = find_scenario_field(k)) out.push_back({f, v, member_path("set", k)});
+  const std::string curve_path = member_path(index_path("curves", curve_index), "set");
+  for (const auto& [k, v] : e.curves.at(curve_index).set)
+    if (const ScenarioField* f = find_scenario_field(k)) out.push_back({f, v, member_path(curve_path, k)});
+  if (!e.x_param.empty() && e.x_target == ParamTarget::Scenario)
+    out.push_back({find_scenario_field(e.x_param), x, index_path("x.values", x_index)});
+  return out;
+}
+
+// Sets one field in a scenario file's JSON ("devices.X": every device's X). A missing
+// object is left missing: the scenario reader reports it. Returns the value set.
+Json set_scenario_field(Json& root, const FieldSetting& setting) {
+  const auto number = detail::parse_real(setting.value);
+  if (!number)
+    throw InputError({{setting.origin, "a scenario field takes a number, got " + Json(setting.value).dump()}});
+  const Json value = std::floor(*number) == *number && std::fabs(*number) < 1e15 ? Json(static_cast<long long>(*number))
+                                                                                : Json(*number);
+  const std::string& path = setting.field->path;
+  const auto dot = path.find('.');
+  if (dot == std::string::npos) {
+    root[path] = value;
+    return value;
+  }
+  const std::string head = path.substr(0, dot), leaf = path.substr(dot + 1);
+  const auto it = root.find(head);
+  if (it == root.end()) return value;
+  if (it->is_object()) (*it)[leaf] = value;
+  if (head == "devices" && it->is_array())
+    for (auto& device : *it)
+      if (device.is_object()) device[leaf] = value;
+  return value;
+}
+
+// The scenario of scenario file `file_index` with `settings` applied, validated again, and its
+// origin recorded in the scenario's "derived_from" field.
+Scenario derived_scenario(const Experiment& e, std::size_t file_index, const std::vector<FieldSetting>& settings) {
+  const ExperimentScenarioFile& file = e.scenario_files.at(file_index);
+  Json root = json_io::parse_json_text(file.text, file.read_from);
+  Json applied = Json::object();
+  for (const auto& setting : settings) {
+    applied[setting.field->path] = set_scenario_field(root, setting);
+  }
+  Scenario scenario = scenario_from_json_text(root.dump());
+  scenario.extra_json["derived_from"] = Json{{"file", file.path}, {"hash", file.hash}, {"set", applied}}.dump();
+  return scenario;
+}
+
+// "devices[3].power_dbm" -> "devices.power_dbm": the field a scenario problem is about.
+std::string field_of_problem_path(const std::string& path) {
+  if (path.rfind("devices[", 0) == 0) {
+    const auto close = path.find("].");
+    if (close != std::string::npos) return "devices." + path.substr(close + 2);
+  }
+  return path;
+}
+
+}  // namespace
+
+Scenario run_scenario(const Experiment& e, const RunSpec& run) {
+  if (e.scenario_files.empty()) return generate_scenario(run_generator_request(e, run));
+  if (run.seed < 1 || run.seed > e.scenario_files.size())
+    throw InputError({{"seeds", scenario_seed_problem(e, run.seed)}});
+  return derived_scenario(e, static_cast<std::size_t>(run.seed - 1),
+                          scenario_field_settings(e, run.curve_index, run.x_index, run.x));
+}
+
+namespace {
+
+void check_scenario_file_runs(const Experiment& e, std::vector<InputProblem>& problems) {
+  if (e.scenario_files.empty()) return;
+  for (std::uint64_t seed : e.seeds)
+    if (const std::string problem = scenario_seed_problem(e, seed); !problem.empty()) {
+      problems.push_back({"seeds", problem});
+      return;
+    }
+  // Every (file, x, curve): a problem names the experiment field that set the scenario field.
+  for (std::size_t fi = 0; fi < e.scenario_files.size(); ++fi)
+    for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)
+      for (std::size_t ci = 0; ci < e.curves.size(); ++ci) {
+        const auto settings = scenario_field_settings(e, ci, xi, e.x_texts[xi]);
+        try {
+          (void)derived_scenario(e, fi, settings);
+        } catch (const InputError& error) {
+          for (const auto& p : error.problems()) {
+            std::string where;
+            for (const auto& s : settings)
+              if (s.origin == p.path || s.field->path == field_of_problem_path(p.path)) where = s.origin;
+            if (where.empty())
+              where = e.scenario_files[fi].field + " (" + e.scenario_files[fi].path + ")" +
+                      (e.x_param.empty() ? "" : ", x = " + e.x_texts[xi]) +
+                      (e.curves[ci].name.empty() ? "" : ", curve " + e.curves[ci].name);
+            // The scenario field (and device) as the scenario reader names it, after `where`.
+            const InputProblem problem{"", p.to_string()};
+            add_prefixed(problems, {problem}, where);
+          }
+        }
+      }
+}
+
+void check_solver_axis(const Experiment& e, std::vector<InputProblem>& problems) {
+  if (e.x_param.empty() || e.x_target != ParamTarget::Solver) return;
+  for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)
+    for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
+      for (Method m : e.methods)
+        for (Duplex d : e.duplexes) {
+          Settings s;
+          s.duplex = d, s.method = m, s.objective = e.objective, s.time_limit_s = e.time_limit_s;
+          // (a bad solver.set or curve entry is check_experiment's problem)
+          for (const KeyValues* set : {&e.solver_set, &e.curves[ci].solver_set})
+            for (const auto& [k, v] : *set) try {
+                apply_setting(s, k, v);
+              } catch (const InputError&) {
+              }
+          const std::vector<std::string> before = s.validate();
+          try {
+            apply_setting(s, e.x_param, e.x_texts[xi]);
+          } catch (const InputError& error) {
+            for (const auto& p : error.problems()) add_prefixed(problems, {{"", p.message}}, index_path("x.values", xi));
+            continue;
+          }
+          for (const auto& bad : s.validate()) {
+            const bool x_made_it = std::find(before.begin(), before.end(), bad) == before.end();
+            add_prefixed(problems, {{"", bad}}, x_made_it ? index_path("x.values", xi) : "solver");
+          }
+        }
+}
+
+// The copy of scenario file `index` in a sweep folder: "scenarios/<index + 1>-<file name>"
+// (a path already of that form, as in a recorded experiment, is kept).
+std::string record_copy_path(const Experiment& e, std::size_t index) {
+  const std::string prefix = "scenarios/" + std::to_string(index + 1) + "-";
+  const std::string& given = e.scenario_files.at(index).path;
+  if (given.size() > prefix.size() && given.compare(0, prefix.size(), prefix) == 0 &&
+      given.find('/', prefix.size()) == std::string::npos && sanitize_id_part(given.substr(prefix.size())) == given.substr(prefix.size()))
+    return given;
+  std::string name = sanitize_id_part(fs::path(given).filename().string());
+  if (name.empty() || name == "." || name == "..") name = "scenario.json";
+  return prefix + name;
+}
+
+}  // namespace
+
+std::string experiment_record_json_text(const Experiment& e) {
+  if (e.scenario_files.empty()) return e.source_text;
+  Json root = json_io::parse_json_text(e.source_text, "");
+  Json given = Json::array(), copies = Json::array();
+  for (std::size_t i = 0; i < e.scenario_files.size(); ++i) {
+    given.push_back(e.scenario_files[i].path);
+    copies.push_back(record_copy_path(e, i));
+  }
+  if (root.contains("scenario"))
+    root["scenario"] = copies[0];
+  else
+    root["scenarios"] = copies;
+  if (!root.contains("_scenario_files_as_given")) root["_scenario_files_as_given"] = given;
+  return root.dump(2) + "\n";
+}
+
+void write_experiment_record(const Experiment& e, const std::string& dir) {
+  for (std::size_t i = 0; i < e.scenario_files.size(); ++i) {
+    const fs::path copy = fs::path(dir) / record_copy_path(e, i);
+    std::error_code ec;
+    fs::create_directories(copy.parent_path(), ec);
+    if (fs::exists(copy, ec) && fs::equivalent(copy, e.scenario_files[i].read_from, ec)) continue;  // the copy itself
+    write_file_atomic(copy.string(), e.scenario_files[i].text);
+  }
+  write_file_atomic((fs::path(dir) / "experiment.json").string(), experiment_record_json_text(e));
 }
 
 }  // namespace uavrelay

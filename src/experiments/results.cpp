@@ -397,7 +397,7 @@ MergeSummary merge_sweeps(const MergeOptions& options, std::ostream& log) {
   if (output_has_sweep) take(options.output, false);  // what an earlier merge put there stays
   for (const auto& in : options.inputs) take(in, true);
 
-  write_file_atomic((fs::path(options.output) / "experiment.json").string(), experiment->source_text);
+  write_experiment_record(*experiment, options.output);  // experiment.json and its scenario files' copies
   sort_results(*experiment, rows);
   write_file_atomic((fs::path(options.output) / "results.csv").string(), results_to_csv(rows));
   summary.rows = rows.size();

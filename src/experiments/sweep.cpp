@@ -61,7 +61,12 @@ std::string run_provenance(const Experiment& e, const RunSpec& run, const Settin
   Json sets = Json::object();
   for (const auto& [k, v] : e.solver_set) sets[k] = v;
   for (const auto& [k, v] : e.curves.at(run.curve_index).solver_set) sets[k] = v;
+  if (!e.x_param.empty() && e.x_target == ParamTarget::Solver) sets[e.x_param] = run.x;
   p["settings"]["set"] = sets;
+  if (!e.scenario_files.empty()) {  // the run seed's scenario file (its copy is in DIR/scenarios/)
+    const ExperimentScenarioFile& file = e.scenario_files.at(run.seed - 1);
+    p["scenario_file"] = {{"path", file.path}, {"hash", file.hash}};
+  }
   return p.dump();
 }
 
@@ -132,7 +137,7 @@ ResultRow failed_row(const Experiment& e, const RunSpec& run, const std::string&
   }
   if (row.devices == 0) {
     try {
-      row.devices = generate_scenario(run_generator_request(e, run)).num_devices();
+      row.devices = run_scenario(e, run).num_devices();
     } catch (const std::exception&) {
     }
   }
@@ -157,7 +162,7 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
   remove_stale(dir);  // result.json last, plan.json only if certified: never a stale one
   ResultRow row = base_row(e, run);
 
-  const Scenario scenario = generate_scenario(run_generator_request(e, run));
+  const Scenario scenario = run_scenario(e, run);
   write_file_atomic((dir / "scenario.json").string(), scenario_to_json_text(scenario));
   row.devices = scenario.num_devices();
 
@@ -209,6 +214,9 @@ Experiment sweep_experiment(const SweepOptions& o) {
   if (o.seeds) {
     if (*o.seeds < 1) throw InputError({{"seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
     set_seed_count(e, *o.seeds);
+    if (!e.scenario_files.empty() && static_cast<std::size_t>(*o.seeds) > e.scenario_files.size())
+      throw InputError({{"seeds", "must be <= " + std::to_string(e.scenario_files.size()) + " for " + o.experiment_path +
+                                      ": seed s runs its s-th scenario file (a fixed scenario has nothing random)"}});
   }
   if (o.jobs < 1) throw InputError({{"jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
   if (o.dir.empty()) throw InputError({{"dir", std::string("give the sweep directory")}});
@@ -241,6 +249,35 @@ void check_same_experiment(const SweepOptions& o, const Experiment& e, const fs:
   if (experiment_canonical_json(previous) != experiment_canonical_json(e))
     throw InputError({{"dir", o.dir + " holds a sweep of another experiment (its experiment.json differs from " +
                                  o.experiment_path + " in what decides the runs); use another directory"}});
+}
+
+// A sweep of scenario files keeps copies of them (DIR/scenarios/): a file changed since the
+// sweep started is refused by name (its runs would mix with those of the old content), and
+// an experiment file that is DIR/experiment.json itself is never rewritten.
+void check_same_scenario_files(const SweepOptions& o, const Experiment& e, const fs::path& stored) {
+  if (e.scenario_files.empty()) return;
+  std::error_code ec;
+  if (fs::exists(stored, ec) && fs::equivalent(o.experiment_path, stored, ec) &&
+      experiment_record_json_text(e) != e.source_text)
+    throw InputError({{"dir", o.experiment_path + " is the experiment.json that the sweep writes in " + o.dir +
+                                  " (naming the folder's copies of the scenario files); use another directory"}});
+  if (!fs::exists(stored, ec)) return;
+  Experiment previous;
+  try {
+    previous = read_experiment(stored.string());
+  } catch (const InputError&) {
+    return;  // check_same_experiment says what is wrong with it
+  }
+  if (previous.scenario_files.size() != e.scenario_files.size()) return;  // another experiment altogether
+  for (std::size_t i = 0; i < e.scenario_files.size(); ++i) {
+    const ExperimentScenarioFile& now = e.scenario_files[i];
+    const ExperimentScenarioFile& then = previous.scenario_files[i];
+    if (now.hash == then.hash) continue;
+    throw InputError({{o.experiment_path + ": " + now.field,
+                       now.read_from + " changed since the sweep in " + o.dir + " started (content " + now.hash +
+                           "; the sweep's copy " + then.read_from + " has " + then.hash +
+                           "): runs of both versions would mix in one table; restore the file or use another directory"}});
+  }
 }
 
 // The finished runs that stay finished (their ids go into `done`): not a failure to retry, and
@@ -510,6 +547,7 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
                           (shard_count > 1 ? " shard " + std::to_string(shard_index) + "/" + std::to_string(shard_count)
                                            : "") +
                           (o.run_id.empty() ? "" : " run " + o.run_id);
+  check_same_scenario_files(o, e, stored);
   check_same_experiment(o, e, stored);
   std::optional<SweepLock> lock;  // not for a dry run, which writes nothing
   if (!o.dry_run) {
@@ -535,7 +573,7 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   }
 
   fs::create_directories(dir / "runs");
-  write_file_atomic(stored.string(), e.source_text);
+  write_experiment_record(e, o.dir);  // experiment.json and the copies of its scenario files
   // results.csv: rebuilt from the result.json files, so a cut-off append never counts.
   sort_results(e, finished);
   write_file_atomic(csv.string(), results_to_csv(finished));
