@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include "experiments/internals.hpp"
+#include "model/json_io.hpp"
+#include "uavrelay/evaluate.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace fs = std::filesystem;
@@ -508,6 +510,314 @@ TEST(Experiment, ExecuteRunWritesScenarioPlanAndResult) {
     EXPECT_EQ(ev.served, *row.served);
   } else {
     EXPECT_FALSE(fs::exists(dir / "plan.json"));
+  }
+  fs::remove_all(dir);
+}
+
+// ---- Experiments on scenario files; solver settings and scenario fields as parameters ----
+
+namespace {
+
+const std::string kDrop1 = kSource + "/tests/fixtures/sweep-drop1.scenario.json";
+const std::string kDrop2 = kSource + "/tests/fixtures/sweep-drop2.scenario.json";
+
+// A folder holding copies of the two drop fixtures (a.json, b.json) and `experiment` as
+// exp.json, so that relative scenario paths are tested from the experiment file's folder.
+fs::path scenario_experiment_dir(const std::string& name, const std::string& experiment) {
+  const fs::path dir = fs::temp_directory_path() / ("uavrelay-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "own");
+  fs::copy_file(kDrop1, dir / "own" / "a.json");
+  fs::copy_file(kDrop2, dir / "own" / "b.json");
+  std::ofstream(dir / "own" / "exp.json") << experiment;
+  return dir;
+}
+
+// A small experiment on the two drops: `fields` are extra top-level members.
+std::string own_experiment(const std::string& fields) {
+  return R"({"format": "uavrelay-experiment/1", "figure": "own", "methods": ["sca"], "duplex": ["fd"],
+             "solver": {"time_limit_s": 20}, )" +
+         fields + "}";
+}
+
+// Every problem of reading and checking `experiment` (in a folder with a.json and b.json).
+std::string problems_of_own(const std::string& experiment) {
+  const fs::path dir = scenario_experiment_dir("own-problems", experiment);
+  std::string out;
+  try {
+    const Experiment e = read_experiment((dir / "own" / "exp.json").string());
+    for (const auto& p : check_experiment(e)) out += p.to_string() + "\n";
+  } catch (const InputError& error) {
+    out = error.what();
+  }
+  fs::remove_all(dir);
+  return out;
+}
+
+std::size_t count_of(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + needle.size())) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(ExperimentOnScenarioFiles, EachFileIsOneDropAndFieldsApplyToTheFileRead) {
+  const fs::path dir = scenario_experiment_dir(
+      "own-read", own_experiment(R"("scenarios": ["a.json", "b.json"], "set": {"uav.power_dbm": 20},
+                                    "x": {"param": "cache_mbit", "values": [5, 400]},
+                                    "curves": [{"name": "lo", "set": {"devices.data_mbit": 12}}])"));
+  const Experiment e = read_experiment((dir / "own" / "exp.json").string());
+  ASSERT_EQ(e.scenario_files.size(), 2u);
+  EXPECT_EQ(e.scenario_files[1].path, "b.json");
+  EXPECT_EQ(e.scenario_files[1].read_from, (dir / "own" / "b.json").lexically_normal().string());
+  EXPECT_EQ(e.scenario_files[0].hash.rfind("fnv1a64:", 0), 0u);
+  EXPECT_NE(e.scenario_files[0].hash, e.scenario_files[1].hash);
+  EXPECT_EQ(e.x_target, ParamTarget::Scenario);
+  EXPECT_EQ(e.seeds, (std::vector<std::uint64_t>{1, 2}));  // one seed per file
+  EXPECT_TRUE(check_experiment(e).empty());
+  const auto runs = enumerate_runs(e);
+  ASSERT_EQ(runs.size(), 4u);
+  const Scenario file_b = read_scenario(kDrop2);
+  const Scenario s = run_scenario(e, runs[3]);  // x = 400, seed 2 = b.json
+  EXPECT_EQ(runs[3].seed, 2u);
+  EXPECT_EQ(s.name, file_b.name);
+  EXPECT_DOUBLE_EQ(s.cache_bits, 400e6);
+  EXPECT_NEAR(s.uav_power_w, 0.1, 1e-12);  // 20 dBm; the conversion rounds to 12 digits
+  for (const auto& d : s.devices) EXPECT_DOUBLE_EQ(d.data_bits, 12e6);
+  // What is not set stays as in the file.
+  EXPECT_EQ(s.slots, file_b.slots);
+  EXPECT_EQ(s.devices.size(), file_b.devices.size());
+  EXPECT_DOUBLE_EQ(s.devices[0].position_m.x, file_b.devices[0].position_m.x);
+  // The run's scenario says where it came from.
+  const auto derived = json_io::Json::parse(s.extra_json.at("derived_from"));
+  EXPECT_EQ(derived["file"], "b.json");
+  EXPECT_EQ(derived["hash"], e.scenario_files[1].hash);
+  EXPECT_EQ(derived["set"]["uav.cache_mbit"], 400);
+  // The canonical form depends on the files' content, not where they are.
+  fs::create_directories(dir / "moved");
+  fs::copy_file(dir / "own" / "a.json", dir / "moved" / "a.json");
+  fs::copy_file(dir / "own" / "b.json", dir / "moved" / "b.json");
+  fs::copy_file(dir / "own" / "exp.json", dir / "moved" / "exp.json");
+  EXPECT_EQ(experiment_canonical_json(read_experiment((dir / "moved" / "exp.json").string())),
+            experiment_canonical_json(e));
+  std::ofstream(dir / "moved" / "b.json", std::ios::app) << "\n";  // same scenario, other bytes
+  EXPECT_NE(experiment_canonical_json(read_experiment((dir / "moved" / "exp.json").string())),
+            experiment_canonical_json(e));
+  fs::remove_all(dir);
+}
+
+TEST(ExperimentOnScenarioFiles, SweepWithASolverSettingAsXRecordsIt) {
+  // One fixed scenario; x = max_iterations: 1 iteration stops on the limit, 80 do not.
+  const fs::path dir = scenario_experiment_dir(
+      "own-solver-x", own_experiment(R"("scenario": "a.json", "set": {"cache_mbit": 60, "compute_bound": false},
+                                        "x": {"param": "max_iterations", "values": [1, 80]})"));
+  const Experiment e = read_experiment((dir / "own" / "exp.json").string());
+  EXPECT_EQ(e.x_target, ParamTarget::Solver);
+  EXPECT_EQ(e.seeds, (std::vector<std::uint64_t>{1}));
+  // compute_bound, given in "set", is a solver setting: moved to solver_set.
+  EXPECT_EQ(e.set, (KeyValues{{"cache_mbit", "60"}}));
+  EXPECT_EQ(e.solver_set, (KeyValues{{"compute_bound", "false"}}));
+  const auto runs = enumerate_runs(e);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(run_settings(e, runs[0]).max_iterations, 1);
+  EXPECT_EQ(run_settings(e, runs[1]).max_iterations, 80);
+  SweepOptions o;
+  o.experiment_path = (dir / "own" / "exp.json").string();
+  o.dir = (dir / "sweep").string();
+  o.jobs = 2;
+  std::ostringstream log;
+  const SweepSummary summary = run_sweep(o, log);
+  EXPECT_EQ(summary.ran, 2u) << log.str();
+  const auto rows = results_from_csv(read_text(dir / "sweep" / "results.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].x_param, "max_iterations");
+  EXPECT_EQ(rows[0].x, "1");
+  EXPECT_EQ(rows[0].status, "iteration-limit");
+  EXPECT_NE(rows[1].status, "iteration-limit");
+  EXPECT_FALSE(rows[0].upper_bound.has_value());  // compute_bound = false applied
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_TRUE(rows[i].certified) << rows[i].message;
+    const fs::path run_dir = dir / "sweep" / "runs" / rows[i].run_id;
+    const Plan plan = read_plan((run_dir / "plan.json").string());
+    const auto provenance = json_io::Json::parse(plan.provenance_json);
+    EXPECT_EQ(provenance["settings"]["max_iterations"], i == 0 ? 1 : 80);
+    EXPECT_EQ(provenance["settings"]["set"]["max_iterations"], rows[i].x);
+    EXPECT_EQ(provenance["scenario_file"]["path"], "a.json");
+    EXPECT_EQ(provenance["scenario_file"]["hash"], e.scenario_files[0].hash);
+    // The run's scenario is the file with cache_mbit 60, and the plan passes on it.
+    const Scenario s = read_scenario((run_dir / "scenario.json").string());
+    EXPECT_DOUBLE_EQ(s.cache_bits, 60e6);
+    EXPECT_TRUE(evaluate(s, plan).valid);
+  }
+  // The folder keeps the experiment with its copy of the file: a merge reads it alone.
+  EXPECT_EQ(read_text(dir / "sweep" / "scenarios" / "1-a.json"), read_text(kDrop1));
+  const Experiment stored = read_experiment((dir / "sweep" / "experiment.json").string());
+  EXPECT_EQ(stored.scenario_files.at(0).path, "scenarios/1-a.json");
+  EXPECT_EQ(experiment_canonical_json(stored), experiment_canonical_json(e));
+  EXPECT_EQ(experiment_record_json_text(stored), read_text(dir / "sweep" / "experiment.json"));  // a fixed point
+  fs::remove_all(dir);
+}
+
+TEST(ExperimentOnScenarioFiles, SweepWithAScenarioFieldAsXAndAChangedFileOnResume) {
+  const fs::path dir = scenario_experiment_dir(
+      "own-field-x", own_experiment(R"("scenarios": ["a.json", "b.json"],
+                                       "x": {"param": "uav.cache_mbit", "values": [5, 400]})"));
+  SweepOptions o;
+  o.experiment_path = (dir / "own" / "exp.json").string();
+  o.dir = (dir / "sweep").string();
+  o.jobs = 2;
+  std::ostringstream log;
+  EXPECT_EQ(run_sweep(o, log).ran, 4u) << log.str();
+  const auto rows = results_from_csv(read_text(dir / "sweep" / "results.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  // With a 5 Mbit cache the bound proves that no device can be served; with 400 all 4 are.
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.status, "optimal") << row.run_id;
+    ASSERT_TRUE(row.served.has_value()) << row.run_id;
+    EXPECT_EQ(*row.served, row.x == "5" ? 0 : 4) << row.run_id;
+    const Scenario s = read_scenario((dir / "sweep" / "runs" / row.run_id / "scenario.json").string());
+    EXPECT_DOUBLE_EQ(s.cache_bits, row.x == "5" ? 5e6 : 400e6);
+    EXPECT_EQ(s.name, read_scenario(row.seed == 1 ? kDrop1 : kDrop2).name);
+  }
+  // Resumed with the same files: nothing to do. With b.json changed: refused, naming it.
+  EXPECT_EQ(run_sweep(o, log).ran, 0u);
+  std::ofstream(dir / "own" / "b.json", std::ios::app) << "\n";
+  try {
+    run_sweep(o, log);
+    ADD_FAILURE() << "a changed scenario file was not refused";
+  } catch (const InputError& error) {
+    ASSERT_EQ(error.problems().size(), 1u);
+    EXPECT_EQ(error.problems()[0].path, o.experiment_path + ": scenarios[1]");
+    EXPECT_NE(error.problems()[0].message.find("changed since the sweep"), std::string::npos);
+  }
+  // A merge of the folder brings the copies along; the merged folder reads alone.
+  MergeOptions m{{o.dir}, (dir / "merged").string(), false};
+  EXPECT_EQ(merge_sweeps(m, log).rows, 4u);
+  EXPECT_EQ(read_text(dir / "merged" / "scenarios" / "2-b.json"), read_text(kDrop2));
+  EXPECT_EQ(read_experiment((dir / "merged" / "experiment.json").string()).scenario_files.size(), 2u);
+  fs::remove_all(dir);
+}
+
+TEST(ExperimentOnScenarioFiles, APresetAndScenarioFilesTogetherAreRefusedByName) {
+  const std::string p = problems_of_own(own_experiment(R"("preset": "paper-default", "scenario": "a.json")"));
+  EXPECT_NE(p.find("scenario: give one of \"preset\", \"scenario\" and \"scenarios\""), std::string::npos) << p;
+  const std::string q = problems_of_own(own_experiment(R"("scenario": "a.json", "scenarios": ["b.json"])"));
+  EXPECT_NE(q.find("scenarios: give one of"), std::string::npos) << q;
+  const std::string none = problems_of_own(own_experiment(R"("seeds": 1)"));
+  EXPECT_NE(none.find("preset: missing: give a generator preset, or scenario files"), std::string::npos) << none;
+}
+
+TEST(ExperimentOnScenarioFiles, AMissingOrInvalidScenarioFileIsNamedByItsField) {
+  const std::string missing = problems_of_own(own_experiment(R"("scenarios": ["a.json", "nope.json"])"));
+  EXPECT_NE(missing.find("scenarios[1]: "), std::string::npos) << missing;
+  EXPECT_NE(missing.find("nope.json: cannot open file for reading"), std::string::npos) << missing;
+  const std::string invalid =
+      problems_of_own(own_experiment("\"scenario\": \"" + kSource + "/tests/fixtures/negative-data.scenario.json\""));
+  EXPECT_NE(invalid.find("scenario: in "), std::string::npos) << invalid;
+  EXPECT_NE(invalid.find("data_mbit"), std::string::npos) << invalid;
+  const std::string twice = problems_of_own(own_experiment(R"("scenarios": ["a.json", "./a.json"])"));
+  EXPECT_NE(twice.find("scenarios[1]: the same file as scenarios[0]"), std::string::npos) << twice;
+  EXPECT_NE(problems_of_own(own_experiment(R"("scenarios": [])")).find("scenarios: must list at least one"),
+            std::string::npos);
+}
+
+TEST(ExperimentOnScenarioFiles, AnUnknownXParamIsNamedOnceAtXParam) {
+  // Before: "x.values[0]: unknown key" and "x.values[1]: unknown key", naming the values.
+  const std::string preset = problems_of_own(
+      own_experiment(R"("preset": "paper-default", "x": {"param": "no_such_param", "values": [1, 2]})"));
+  EXPECT_EQ(count_of(preset, "\n"), 0u) << preset;  // one problem
+  EXPECT_EQ(preset.rfind("x.param: unknown parameter \"no_such_param\": neither a generator key", 0), 0u) << preset;
+  EXPECT_EQ(preset.find("x.values"), std::string::npos) << preset;
+  // A generator key in an experiment on scenario files says so.
+  const std::string files =
+      problems_of_own(own_experiment(R"("scenario": "a.json", "x": {"param": "K", "values": [3, 4]})"));
+  EXPECT_EQ(files.rfind("x.param: unknown parameter \"K\": neither a scenario field", 0), 0u) << files;
+  EXPECT_NE(files.find("it is a generator key"), std::string::npos) << files;
+  EXPECT_EQ(count_of(files, "x.param"), 1u) << files;
+}
+
+TEST(ExperimentOnScenarioFiles, ASolverSettingIsAnXAxisOfAPresetExperimentToo) {
+  // The issue's case: x.param "penalty_max" on a preset.
+  const Experiment e = experiment_from_json_text(
+      with_field("x", R"({"param": "penalty_max", "values": [5, 20]})"), "test.json");
+  EXPECT_EQ(e.x_target, ParamTarget::Solver);
+  EXPECT_TRUE(check_experiment(e).empty());
+  const auto runs = enumerate_runs(e);
+  EXPECT_DOUBLE_EQ(run_settings(e, runs.front()).penalty_max, 5);
+  EXPECT_DOUBLE_EQ(run_settings(e, runs.back()).penalty_max, 20);
+  // ... and the generator does not get it.
+  for (const auto& [key, value] : run_generator_request(e, runs.front()).overrides) EXPECT_NE(key, "penalty_max");
+}
+
+TEST(ExperimentOnScenarioFiles, ABadSolverSettingValueOnXNamesTheValue) {
+  const std::string p = problems_of_own(
+      own_experiment(R"("scenario": "a.json", "x": {"param": "penalty_max", "values": [0.5, 20, -1]})"));
+  // 0.5 < penalty_initial 1; -1 < 0: each named by its x value, 20 not at all.
+  EXPECT_NE(p.find("x.values[0]: penalty_max: must be >= penalty_initial"), std::string::npos) << p;
+  EXPECT_NE(p.find("x.values[2]: penalty_max: must be >= 0"), std::string::npos) << p;
+  EXPECT_EQ(p.find("x.values[1]"), std::string::npos) << p;
+  EXPECT_EQ(p.find("solver:"), std::string::npos) << p;
+  // A base that only x makes valid is no problem: penalty_initial 20 needs penalty_max >= 20.
+  EXPECT_EQ(problems_of_own(own_experiment(R"("scenario": "a.json", "solver": {"set": {"penalty_initial": 20}},
+                                              "x": {"param": "penalty_max", "values": [30, 40]})")),
+            "");
+}
+
+TEST(ExperimentOnScenarioFiles, ABadScenarioFieldValueNamesTheExperimentField) {
+  const std::string x = problems_of_own(
+      own_experiment(R"("scenario": "a.json", "x": {"param": "cache_mbit", "values": [-1, 20]})"));
+  EXPECT_NE(x.find("x.values[0]: uav.cache_mbit: must be >= 0, got -1"), std::string::npos) << x;
+  EXPECT_EQ(x.find("x.values[1]"), std::string::npos) << x;
+  const std::string slots =
+      problems_of_own(own_experiment(R"("scenario": "a.json", "x": {"param": "slots", "values": [16.5]})"));
+  EXPECT_NE(slots.find("x.values[0]: slots: expected an integer, got number 16.5"), std::string::npos) << slots;
+  const std::string curve = problems_of_own(own_experiment(
+      R"("scenario": "a.json", "curves": [{"name": "c", "set": {"devices.power_dbm": "loud"}}])"));
+  EXPECT_NE(curve.find("curves[0].set.devices.power_dbm: a scenario field takes a number, got \"loud\""),
+            std::string::npos)
+      << curve;
+  const std::string unknown =
+      problems_of_own(own_experiment(R"("scenario": "a.json", "set": {"uav.colour": 3})"));
+  EXPECT_EQ(unknown.rfind("set.uav.colour: unknown parameter", 0), 0u) << unknown;
+}
+
+TEST(ExperimentOnScenarioFiles, ASolverSettingInSetIsCheckedAndNamedThere) {
+  const std::string bad =
+      problems_of_own(own_experiment(R"("scenario": "a.json", "set": {"served_margin": "lots"})"));
+  EXPECT_EQ(bad.rfind("set.served_margin: ", 0), 0u) << bad;
+  const std::string twice = problems_of_own(own_experiment(
+      R"("scenario": "a.json", "set": {"penalty_max": 5}, "solver": {"set": {"penalty_max": 6}})"));
+  EXPECT_NE(twice.find("set.penalty_max: also given as solver.set.penalty_max"), std::string::npos) << twice;
+  const std::string own = problems_of_own(own_experiment(R"("scenario": "a.json", "set": {"duplex": "hd"})"));
+  EXPECT_NE(own.find("set.duplex: is given by the experiment's"), std::string::npos) << own;
+  const std::string curve_x = problems_of_own(own_experiment(
+      R"("scenario": "a.json", "x": {"param": "penalty_max", "values": [5]},
+         "curves": [{"name": "c", "solver_set": {"penalty_max": 7}}])"));
+  EXPECT_NE(curve_x.find("curves[0].solver_set.penalty_max: is the x axis parameter"), std::string::npos) << curve_x;
+}
+
+TEST(ExperimentOnScenarioFiles, SeedsThatNameNoFileAreRefused) {
+  const std::string count = problems_of_own(own_experiment(R"("scenario": "a.json", "seeds": 3)"));
+  EXPECT_NE(count.find("seeds: must be <= 1: seed 2 names no scenario file"), std::string::npos) << count;
+  const std::string list = problems_of_own(own_experiment(R"("scenarios": ["a.json", "b.json"], "seeds": [2, 5])"));
+  EXPECT_NE(list.find("seeds[1]: seed 5 names no scenario file"), std::string::npos) << list;
+  EXPECT_EQ(list.find("seeds[0]"), std::string::npos) << list;
+  // A subset of the files is fine (the second drop alone); --seeds beyond the files is refused.
+  EXPECT_EQ(problems_of_own(own_experiment(R"("scenarios": ["a.json", "b.json"], "seeds": [2])")), "");
+  const fs::path dir = scenario_experiment_dir("own-seeds", own_experiment(R"("scenario": "a.json")"));
+  SweepOptions o;
+  o.experiment_path = (dir / "own" / "exp.json").string();
+  o.dir = (dir / "sweep").string();
+  o.seeds = 2;
+  o.dry_run = true;
+  std::ostringstream log;
+  try {
+    run_sweep(o, log);
+    ADD_FAILURE() << "seeds 1..2 of one scenario file were not refused";
+  } catch (const InputError& error) {
+    ASSERT_EQ(error.problems().size(), 1u);
+    EXPECT_EQ(error.problems()[0].path, "seeds");
   }
   fs::remove_all(dir);
 }
