@@ -819,5 +819,15 @@ TEST(ExperimentOnScenarioFiles, SeedsThatNameNoFileAreRefused) {
     ASSERT_EQ(error.problems().size(), 1u);
     EXPECT_EQ(error.problems()[0].path, "seeds");
   }
+  // The file's own "seeds" is named as the file's field, never as the option (--seeds).
+  std::ofstream(dir / "own" / "exp.json") << own_experiment(R"("scenario": "a.json", "seeds": 3)");
+  o.seeds.reset();
+  try {
+    run_sweep(o, log);
+    ADD_FAILURE() << "seeds 1..3 of one scenario file were not refused";
+  } catch (const InputError& error) {
+    ASSERT_EQ(error.problems().size(), 1u);
+    EXPECT_EQ(error.problems()[0].path, o.experiment_path + ": seeds");
+  }
   fs::remove_all(dir);
 }

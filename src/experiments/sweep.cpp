@@ -208,9 +208,22 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
 
 namespace {
 
+// read_experiment, its problems prefixed by the file ("exp.json: seeds: ..."), as the check's
+// are: a field of the file is then never taken for the option of the same name (--seeds).
+Experiment read_experiment_of_sweep(const std::string& path) {
+  try {
+    return read_experiment(path);
+  } catch (const InputError& error) {
+    std::vector<InputProblem> named;
+    for (const auto& p : error.problems())
+      named.push_back(p.path == path || p.path.empty() ? p : InputProblem{path + ": " + p.path, p.message});
+    throw InputError(named);
+  }
+}
+
 // The experiment of a sweep, checked with the options: every problem names its field.
 Experiment sweep_experiment(const SweepOptions& o) {
-  Experiment e = read_experiment(o.experiment_path);
+  Experiment e = read_experiment_of_sweep(o.experiment_path);
   if (o.seeds) {
     if (*o.seeds < 1) throw InputError({{"seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
     set_seed_count(e, *o.seeds);
