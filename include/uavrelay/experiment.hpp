@@ -130,8 +130,9 @@ Scenario run_scenario(const Experiment& experiment, const RunSpec& run);
 std::string experiment_record_json_text(const Experiment& experiment);
 // Writes DIR/experiment.json and the copies of the scenario files it names (the copies first).
 void write_experiment_record(const Experiment& experiment, const std::string& dir);
-// Generates the scenario of every (x, curve) pair for the first seed and builds every run's
-// settings: every problem, each naming the experiment field (empty = ready to sweep).
+// Generates the scenario of every (x, curve) pair for the first seed (with scenario files:
+// of every file) and builds every run's settings: every problem, each naming the experiment
+// field (empty = ready to sweep).
 std::vector<InputProblem> check_experiment(const Experiment& experiment);
 
 // ---- Results ----
