@@ -11,6 +11,7 @@
 
 #include "model/text_number.hpp"
 #include "sca/ipopt_adapter.hpp"
+#include "sca/ipopt_option_policy.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay {
@@ -288,6 +289,8 @@ std::vector<std::string> Settings::validate() const {
   for (const Record& r : settings_records()) {
     const std::string problem = r.problem(*this);
     if (!problem.empty()) bad.push_back(r.info.name + ": " + problem);
+    else if (r.info.name == "ipopt_options")  // options Ipopt accepts but uavrelay does not pass on
+      for (const InputProblem& p : sca::ipopt_option_policy_problems(ipopt_options)) bad.push_back(p.to_string());
   }
   // Rules between fields.
   if (std::isfinite(penalty_max) && std::isfinite(penalty_initial) && penalty_max < penalty_initial)
