@@ -25,6 +25,8 @@
 #include "uavrelay/simulate.hpp"
 #include "uavrelay/solve.hpp"
 
+#include "guards.hpp"
+
 namespace py = pybind11;
 using namespace uavrelay;
 
@@ -189,6 +191,12 @@ void set_plan_matrix(Plan& p, PlanRow row, const std::string& name, const Double
     throw InputError({{name, "expected an array of shape (K, N) = (" + std::to_string(K) + ", " + std::to_string(N) +
                                  "), got " + shape_text(a)}});
   auto m = a.unchecked<2>();
+  // Refused here: a NaN or inf would be written as null, and the file could not be read back.
+  for (py::ssize_t k = 0; k < K; ++k)
+    for (py::ssize_t n = 0; n < N; ++n)
+      if (!std::isfinite(m(k, n)))
+        throw InputError({{name + "[" + std::to_string(k) + "][" + std::to_string(n) + "]",
+                           "must be a finite number, got " + std::string(py::str(py::float_(m(k, n))))}});
   for (py::ssize_t k = 0; k < K; ++k) {
     std::vector<double>& values = p.devices[k].*row;
     values.assign(N, 0.0);
@@ -202,6 +210,11 @@ void set_trajectory(Plan& p, const DoubleArray& a) {
     throw InputError({{"trajectory", "expected an array of shape (N, 2) = (" + std::to_string(N) + ", 2), got " +
                                          shape_text(a)}});
   auto m = a.unchecked<2>();
+  for (py::ssize_t n = 0; n < N; ++n)
+    for (py::ssize_t c = 0; c < 2; ++c)
+      if (!std::isfinite(m(n, c)))
+        throw InputError({{"trajectory[" + std::to_string(n) + "][" + std::to_string(c) + "]",
+                           "must be a finite number, got " + std::string(py::str(py::float_(m(n, c))))}});
   for (py::ssize_t n = 0; n < N; ++n) p.trajectory_m[n] = {m(n, 0), m(n, 1)};
 }
 
@@ -250,13 +263,6 @@ py::dict record_dict(const IterationRecord& r) {
 }
 
 
-// Ipopt's linear solver (MUMPS) is not thread-safe: solves from several Python threads run
-// one at a time. (Parallel sweeps use processes: `uavrelay sweep --jobs`, multiprocessing.)
-std::mutex& solve_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-
 SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const std::string& objective,
                      const std::string& method, const py::object& time_limit, const py::object& min_served,
                      bool allow_fewer, const py::object& settings_dict, const Plan* start, const py::object& progress) {
@@ -303,8 +309,10 @@ SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const 
   };
   SolveResult result;
   {
+    // Solves from several Python threads run one at a time (Ipopt's MUMPS is not thread-safe;
+    // parallel sweeps use processes: `uavrelay sweep --jobs`, multiprocessing). guards.hpp.
+    const python::SolveLock lock;
     py::gil_scoped_release release;
-    std::lock_guard<std::mutex> lock(solve_mutex());
     result = solve(scenario, settings, callback, start, &stop);
   }
   if (raised) std::rethrow_exception(raised);
@@ -579,4 +587,6 @@ PYBIND11_MODULE(_uavrelay, m) {
         py::arg("seed") = 1, py::arg("rician_k") = py::none(), py::arg("rician_k_db") = py::none(),
         py::arg("loop_fading") = "none", py::arg("threads") = 0,
         "Monte Carlo fading simulation (`uavrelay simulate --json`), per-device arrays as numpy");
+
+  python::bind_guards(m);
 }
