@@ -78,6 +78,7 @@ int run_solve(const SolveOptions& o) {
   if (out.empty()) out = std::filesystem::path(o.scenario_path).stem().string() + ".plan.json";
   refuse_output_onto_input("-o", out, {o.scenario_path, o.start_path});
   refuse_output_onto_input("--log", o.log_path, {o.scenario_path, o.start_path, out});
+  refuse_same_output("--log", o.log_path, "-o", out);  // also when neither exists yet
   Plan start;
   const bool has_start = !o.start_path.empty();
   if (has_start) start = read_plan(o.start_path);

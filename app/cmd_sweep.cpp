@@ -31,6 +31,7 @@ struct SweepCliOptions {
   long long limit = kUnset;
   std::string shard;
   std::string run_id;
+  bool run_given = false;  // --run "" names no run: refused like any unknown id, not "all runs"
   bool retry_failed = false;
   bool dry_run = false;
   double progress_s = 0;
@@ -51,6 +52,8 @@ int run_sweep_command(const SweepCliOptions& c) {
   }
   if (!(c.progress_s >= 0)) throw InputError({{"--progress-every", std::string("must be >= 0 seconds")}});
   o.shard = c.shard;
+  if (c.run_given && c.run_id.empty())
+    throw InputError({{"--run", std::string("no run \"\" (an empty id): give a run_id of results.csv, or leave out --run")}});
   o.run_id = c.run_id;
   o.retry_failed = c.retry_failed;
   o.dry_run = c.dry_run;
@@ -142,11 +145,12 @@ void register_sweep(CLI::App& app, int& exit_code) {
   sub->add_option("--jobs,-j", opts->jobs, "worker processes (default 1)");
   sub->add_option("--limit", opts->limit, "run only the first N runs (of this shard): a smoke test");
   sub->add_option("--shard", opts->shard, "I/N: run only shard I of N (a job array task; join with uavrelay merge)");
-  sub->add_option("--run", opts->run_id, "RUN_ID: only this run (a results.csv run_id): recheck one row");
+  auto* run = sub->add_option("--run", opts->run_id, "RUN_ID: only this run (a results.csv run_id): recheck one row");
   sub->add_flag("--retry-failed", opts->retry_failed, "redo runs whose worker crashed, was killed for time, or hit an error");
   sub->add_flag("--dry-run", opts->dry_run, "check the experiment and count the runs; run nothing");
   sub->add_option("--progress-every", opts->progress_s, "seconds between progress lines (default: one per finished run)");
-  sub->callback([opts, &exit_code] {
+  sub->callback([opts, run, &exit_code] {
+    opts->run_given = run->count() > 0;
     exit_code = run_guarded([&] { return run_sweep_command(*opts); },
                             {{"shard", "--shard"}, {"run", "--run"}, {"seeds", "--seeds"}, {"jobs", "--jobs"}, {"dir", "-o"}});
   });

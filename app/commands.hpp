@@ -32,6 +32,10 @@ void register_bound(CLI::App& app, int& exit_code);
 // as one of `inputs` (also through another spelling or a link): writing would destroy it.
 void refuse_output_onto_input(const std::string& flag, const std::string& output,
                               const std::vector<std::string>& inputs);
+// Refuses (InputError naming `flag`, exit 2) two outputs that are the same file or path,
+// existing or not (`solve -o X --log X`: the log would replace the plan).
+void refuse_same_output(const std::string& flag, const std::string& output, const std::string& other_flag,
+                        const std::string& other);
 
 // Runs `body`, turning uavrelay::InputError into messages on stderr and kExitBadInput,
 // uavrelay::IoError into kExitIoError, anything else into kExitSolverFailed. Every subcommand wraps its work in it.

@@ -9,6 +9,28 @@
 
 namespace uavrelay::cli {
 
+namespace {
+
+// An existing file through any spelling or link; else (a file not written yet) the same path
+// once normalized.
+bool same_file(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec, ec_a, ec_b;
+  if (std::filesystem::equivalent(a, b, ec) && !ec) return true;
+  const auto canonical_a = std::filesystem::weakly_canonical(a, ec_a);
+  const auto canonical_b = std::filesystem::weakly_canonical(b, ec_b);
+  return !ec_a && !ec_b && canonical_a == canonical_b;
+}
+
+}  // namespace
+
+void refuse_same_output(const std::string& flag, const std::string& output, const std::string& other_flag,
+                        const std::string& other) {
+  if (same_file(output, other))
+    throw uavrelay::InputError({{flag, "\"" + output + "\" is also the " + other_flag + " file (" + other +
+                                           "); one would overwrite the other"}});
+}
+
 void refuse_output_onto_input(const std::string& flag, const std::string& output,
                               const std::vector<std::string>& inputs) {
   for (const std::string& input : inputs) {

@@ -70,12 +70,53 @@ def load_json(path):
         fail(f"{path}: not valid JSON ({e})")
 
 
+# Numeric columns of results.csv (empty = not applicable); seed is always a whole number.
+NUMBER_COLUMNS = ("x", "K", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit",
+                  "min_served", "upper_bound", "throughput_upper_bound_mbit", "sca_iterations",
+                  "ipopt_iterations", "solve_s", "wall_s")
+
+
+def row_problem(row):
+    """Why a results.csv row cannot be plotted ("" = it can): a garbage row names itself."""
+    if None in row:
+        return "more fields than the header has"
+    missing = [c for c in ("run_id", "seed", "certified", "status") if row.get(c) is None]
+    if missing:
+        return f"fewer fields than the header has (no {', '.join(missing)})"
+    try:
+        int(row["seed"])
+    except ValueError:
+        return f"seed {row['seed']!r} is not a whole number"
+    if row["certified"] not in ("true", "false"):
+        return f"certified {row['certified']!r} is not true or false"
+    for column in NUMBER_COLUMNS:
+        text = row.get(column)
+        if text in (None, ""):
+            continue
+        try:
+            value = float(text)
+        except ValueError:
+            return f"{column} {text!r} is not a number"
+        if not math.isfinite(value):
+            return f"{column} {text!r} is not a finite number"
+    return ""
+
+
 def load_rows(path):
     try:
         with open(path, newline="") as f:
-            return list(csv.DictReader(f))
+            reader = csv.DictReader(f)
+            rows = []
+            for row in reader:
+                problem = row_problem(row)
+                if problem:
+                    fail(f"{path}: line {reader.line_num} (run {row.get('run_id')!r}): {problem}")
+                rows.append(row)
+            return rows
     except OSError as e:
         fail(f"{path}: cannot open: {e.strerror}")
+    except csv.Error as e:
+        fail(f"{path}: not a CSV table ({e})")
 
 
 def row_value(row, column):

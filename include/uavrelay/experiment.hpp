@@ -85,6 +85,13 @@ std::string method_label(Method method, Duplex duplex);
 
 // Every run, in the order x, curve, method, duplex, seed (the last varies fastest).
 std::vector<RunSpec> enumerate_runs(const Experiment& experiment);
+// How many runs enumerate_runs would list, without listing them.
+std::size_t count_runs(const Experiment& experiment);
+// The most runs one experiment may have: they are listed in memory before a sweep starts
+// (a few hundred bytes each), and each one is a solve of seconds to minutes.
+constexpr std::size_t kMaxExperimentRuns = 100000;
+// "" when the experiment has at most kMaxExperimentRuns runs, else why not (for its seeds).
+std::string too_many_runs_problem(const Experiment& experiment);
 
 // The generator request and solver settings of one run.
 GeneratorRequest run_generator_request(const Experiment& experiment, const RunSpec& run);

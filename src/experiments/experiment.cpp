@@ -229,12 +229,19 @@ void read_curves(FieldReader& r, const Json& root, Experiment& e) {
         if (auto name = r.string_member(c, path, "name", true)) {
           curve.name = *name;
           if (curve.name.empty()) r.add(member_path(path, "name"), "must not be empty");
+          // The name is a column of results.csv and of every report.
+          if (const std::string bad = json_io::control_character_problem(curve.name); !bad.empty())
+            r.add(member_path(path, "name"), bad);
           const auto [it, fresh] = seen.emplace(sanitize_id_part(curve.name), i);
           if (!fresh)
             r.add(member_path(path, "name"), "duplicate name " + Json(curve.name).dump() + " (in run ids it is the same as curves[" +
                                                  std::to_string(it->second) + "].name)");
         }
-        if (auto label = r.string_member(c, path, "label", false)) curve.label = *label;
+        if (auto label = r.string_member(c, path, "label", false)) {
+          curve.label = *label;
+          if (const std::string bad = json_io::control_character_problem(curve.label); !bad.empty())
+            r.add(member_path(path, "label"), bad);
+        }
         if (curve.label.empty()) curve.label = curve.name;
         if (const Json* set = r.member(c, path, "set", false)) curve.set = read_key_values(r, *set, member_path(path, "set"));
         if (const Json* set = r.member(c, path, "solver_set", false))
@@ -325,7 +332,11 @@ void read_seeds(FieldReader& r, const Json& root, Experiment& e) {
     } else {
       const auto n = r.integer(*seeds, "seeds");
       if (n && *n < 1) r.add("seeds", "must be >= 1 (seeds 1..N), got " + std::to_string(*n));
-      if (n && *n >= 1) set_seed_count(e, static_cast<int>(*n));
+      // Each seed is a run at least: a larger count is refused before 1..N is listed.
+      if (n && *n > static_cast<long long>(kMaxExperimentRuns))
+        r.add("seeds", "must be <= " + std::to_string(kMaxExperimentRuns) + " (an experiment has at most " +
+                           std::to_string(kMaxExperimentRuns) + " runs), got " + std::to_string(*n));
+      else if (n && *n >= 1) set_seed_count(e, static_cast<int>(*n));
     }
   } else {
     set_seed_count(e, 20);
@@ -450,6 +461,25 @@ std::string experiment_canonical_json(const Experiment& e) {
   return j.dump();
 }
 
+std::size_t count_runs(const Experiment& e) {
+  std::size_t per_seed = 0;
+  for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
+    for (Method m : e.methods) {
+      const auto& only = e.curves[ci].methods;
+      if (only.empty() || std::find(only.begin(), only.end(), m) != only.end()) per_seed += e.duplexes.size();
+    }
+  return per_seed * e.x_texts.size() * e.seeds.size();
+}
+
+std::string too_many_runs_problem(const Experiment& e) {
+  const std::size_t runs = count_runs(e);
+  if (runs <= kMaxExperimentRuns) return "";
+  const std::size_t per_seed = runs / e.seeds.size();
+  return std::to_string(e.seeds.size()) + " seeds make " + std::to_string(runs) + " runs (" +
+         std::to_string(per_seed) + " per seed); an experiment has at most " + std::to_string(kMaxExperimentRuns) +
+         " runs, so at most " + std::to_string(kMaxExperimentRuns / per_seed) + " seeds of this one";
+}
+
 std::vector<RunSpec> enumerate_runs(const Experiment& e) {
   std::vector<RunSpec> runs;
   for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)
@@ -525,6 +555,29 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
   if (e.seeds.empty()) {
     problems.push_back({"seeds", "no seeds"});
     return problems;
+  }
+  if (const std::string too_many = too_many_runs_problem(e); !too_many.empty()) {
+    problems.push_back({"seeds", too_many});
+    return problems;
+  }
+  // Run ids name folders (runs/<id>/) and the figure names files (figures/<figure>-summary.csv):
+  // each must fit a file name (255 bytes), which the dry run must already say.
+  constexpr std::size_t kMaxFileName = 255;
+  const std::uint64_t largest_seed = *std::max_element(e.seeds.begin(), e.seeds.end());
+  if (e.figure.size() + std::string("-summary.csv").size() > kMaxFileName)
+    problems.push_back({"figure", "too long for a file name (" + std::to_string(e.figure.size()) +
+                                      " bytes; figures/<figure>-summary.csv must fit in " +
+                                      std::to_string(kMaxFileName) + ")"});
+  for (std::size_t ci = 0; ci < e.curves.size(); ++ci) {
+    std::size_t longest = 0;
+    for (const std::string& x : e.x_texts.empty() ? std::vector<std::string>{""} : e.x_texts)
+      for (Method m : e.methods)
+        for (Duplex d : e.duplexes)
+          longest = std::max(longest, make_run_id(x, e.curves[ci].name, m, d, largest_seed).size());
+    if (longest > kMaxFileName)
+      problems.push_back({member_path(index_path("curves", ci), "name"),
+                          "too long for a file name: run ids (folders runs/<run id>/) with it are up to " +
+                              std::to_string(longest) + " bytes, at most " + std::to_string(kMaxFileName)});
   }
   // Generator: every (x, curve) for the first seed; a problem names the field that set the key.
   for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)

@@ -346,6 +346,9 @@ MergeSummary merge_sweeps(const MergeOptions& options, std::ostream& log) {
   if (options.inputs.empty()) throw InputError({{"inputs", std::string("give at least one sweep directory")}});
   if (options.output.empty()) throw InputError({{"output", std::string("give the output directory")}});
   std::error_code ec;
+  // As sweep: a file given as the output folder is bad input (exit 2), not a filesystem error.
+  if (fs::exists(options.output, ec) && !fs::is_directory(options.output, ec))
+    throw InputError({{"output", options.output + " is a file, not a sweep folder"}});
   for (const auto& in : options.inputs) {
     if (!fs::is_directory(in, ec)) throw InputError({{in, "not a directory"}});
     if (fs::exists(options.output, ec) && fs::equivalent(in, options.output, ec))

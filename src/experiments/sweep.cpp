@@ -209,6 +209,9 @@ Experiment sweep_experiment(const SweepOptions& o) {
   if (o.seeds) {
     if (*o.seeds < 1) throw InputError({{"seeds", "must be >= 1, got " + std::to_string(*o.seeds)}});
     set_seed_count(e, *o.seeds);
+    // Named here as the option: every run is listed in memory before the sweep starts.
+    if (const std::string too_many = too_many_runs_problem(e); !too_many.empty())
+      throw InputError({{"seeds", too_many}});
   }
   if (o.jobs < 1) throw InputError({{"jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
   if (o.dir.empty()) throw InputError({{"dir", std::string("give the sweep directory")}});

@@ -83,6 +83,20 @@ inline std::string index_path(const std::string& base, std::size_t index) {
   return base + "[" + std::to_string(index) + "]";
 }
 
+// "" when `text` (an id or a name) has no control character, else the problem: a NUL, a
+// newline or an escape sequence in an id breaks the text reports and the CSV tables.
+inline std::string control_character_problem(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "U+%04X", c);
+      return std::string("must not contain control characters (") + code + " at byte " + std::to_string(i) + ")";
+    }
+  }
+  return "";
+}
+
 // True if `path` is `prefix` or lies inside it ("devices[2].id" inside "devices[2]").
 inline bool path_within(const std::string& path, const std::string& prefix) {
   if (path.compare(0, prefix.size(), prefix) != 0) return false;
@@ -258,6 +272,35 @@ inline std::size_t bracket_depth(const std::string& text) {
   return deepest;
 }
 
+// Follows the parse like PathTracker and stops at the first key that an object already has,
+// noting its path. Runs only after the parse saw a duplicate key.
+class DuplicateKeyFinder : public PathTracker {
+ public:
+  bool start_object(std::size_t size) override {
+    keys_.emplace_back();
+    return PathTracker::start_object(size);
+  }
+  bool end_object() override {
+    keys_.pop_back();
+    return PathTracker::end_object();
+  }
+  bool key(string_t& key) override {
+    PathTracker::key(key);
+    if (keys_.back().insert(key).second) return true;
+    found_ = path(SIZE_MAX);
+    return false;
+  }
+  // The path of the repeated key ("devices[2].id"); "" when none was found.
+  const std::string& found() const { return found_; }
+
+ private:
+  std::vector<std::set<std::string>> keys_;
+  std::string found_;
+};
+
+// Thrown by the parse callback of parse_json_text at a repeated key.
+struct DuplicateKey {};
+
 }  // namespace detail
 
 // Throws InputError naming the top-level field when `text` nests arrays and objects deeper
@@ -277,7 +320,29 @@ inline void check_json_depth(const std::string& text, const std::string& source)
 // line and column, and `source` (a file name, or empty for in-memory text) in the message.
 inline Json parse_json_text(const std::string& text, const std::string& source) {
   check_json_depth(text, source);
-  Json root = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  // A key given twice in one object is refused: nlohmann keeps the last, silently, and which
+  // of the two the writer meant is a guess. The callback keeps the keys of the open objects.
+  std::vector<std::set<std::string>> open_keys;
+  const auto refuse_duplicate_keys = [&open_keys](int, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start) {
+      open_keys.emplace_back();
+    } else if (event == Json::parse_event_t::object_end) {
+      if (!open_keys.empty()) open_keys.pop_back();
+    } else if (event == Json::parse_event_t::key && !open_keys.empty()) {
+      if (!open_keys.back().insert(parsed.get<std::string>()).second) throw detail::DuplicateKey{};
+    }
+    return true;
+  };
+  Json root;
+  try {
+    root = Json::parse(text, refuse_duplicate_keys, /*allow_exceptions=*/false);
+  } catch (const detail::DuplicateKey&) {
+    detail::DuplicateKeyFinder finder;
+    Json::sax_parse(text, &finder);
+    throw InputError({{finder.found(), "the same key appears twice in one object" +
+                                           (source.empty() ? std::string() : " in " + source) +
+                                           " (which one was meant would be a guess; give it once)"}});
+  }
   if (!root.is_discarded()) return root;
 
   detail::PathTracker tracker;

@@ -53,7 +53,14 @@ Plan plan_from_document(const Json& root) {
   FieldReader reader;
   Plan plan;
   reader.check_format(root, kPlanFormat);
-  if (const auto name = reader.string_member(root, "", "scenario", true)) plan.scenario = *name;
+  // Ids and names are printed in reports: no control characters (json_io.hpp).
+  const auto plain_text = [&reader](const std::string& path, const std::string& text) {
+    if (const std::string bad = json_io::control_character_problem(text); !bad.empty()) reader.add(path, bad);
+  };
+  if (const auto name = reader.string_member(root, "", "scenario", true)) {
+    plan.scenario = *name;
+    plain_text("scenario", *name);
+  }
   if (const auto duplex = reader.string_member(root, "", "duplex", true)) {
     if (*duplex == "fd" || *duplex == "hd")
       plan.duplex = duplex_from_string(*duplex);
@@ -66,7 +73,10 @@ Plan plan_from_document(const Json& root) {
     else
       reader.add("objective", "must be \"max-served\" or \"max-throughput\", got " + Json(*objective).dump());
   }
-  if (const auto method = reader.string_member(root, "", "method", true)) plan.method = *method;
+  if (const auto method = reader.string_member(root, "", "method", true)) {
+    plan.method = *method;
+    plain_text("method", *method);
+  }
 
   bool trajectory_ok = false;
   const Json* trajectory = reader.member(root, "", "trajectory_m", true);
@@ -86,7 +96,10 @@ Plan plan_from_document(const Json& root) {
       const Json& entry = (*devices)[k];
       DevicePlan device;
       if (reader.expect_object(entry, path)) {
-        if (const auto id = reader.string_member(entry, path, "id", true)) device.id = *id;
+        if (const auto id = reader.string_member(entry, path, "id", true)) {
+          device.id = *id;
+          plain_text(member_path(path, "id"), *id);
+        }
         if (const Json* served = reader.member(entry, path, "served", true))
           if (const auto claim = reader.boolean(*served, member_path(path, "served"))) device.served = *claim;
         device.uplink_bandwidth = read_series(reader, entry, path, "uplink_bandwidth", slots, trajectory_ok);

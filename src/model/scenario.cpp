@@ -66,6 +66,7 @@ bool check_power(Checker& check, const std::string& path, double watt) {
 std::vector<InputProblem> validate(const Scenario& s) {
   Checker check;
 
+  if (const std::string bad = json_io::control_character_problem(s.name); !bad.empty()) check.add("name", bad);
   const bool slots_ok = s.slots >= 2 && s.slots <= kMaxSlots;
   if (s.slots < 2) check.add("slots", "must be >= 2, got " + std::to_string(s.slots));
   if (s.slots > kMaxSlots)
@@ -114,6 +115,8 @@ std::vector<InputProblem> validate(const Scenario& s) {
     const std::string path = "devices[" + std::to_string(k) + "]";
     if (d.id.empty()) {
       check.add(path + ".id", "must be a non-empty string");
+    } else if (const std::string bad = json_io::control_character_problem(d.id); !bad.empty()) {
+      check.add(path + ".id", bad);
     } else {
       const auto [it, inserted] = first_index_of_id.emplace(d.id, k);
       if (!inserted)
