@@ -136,6 +136,32 @@ def test_a_child_forked_while_another_thread_solves_can_solve():
     expect_ok(completed, "child 0 3", "thread 3")
 
 
+def test_ctrl_c_interrupts_a_solve_that_waits_for_another_threads_solve():
+    # The wait for the solve lock used to hold no GIL and check no signal: Ctrl-C was ignored
+    # for as long as the other thread's solve ran.
+    completed = run_python("""
+        import os, signal, time
+        scenario = uavrelay.read_scenario(TINY)
+        solving, release = threading.Event(), threading.Event()
+        def hold(record):
+            solving.set()
+            release.wait(120)
+        thread = threading.Thread(target=lambda: print("thread", uavrelay.solve(scenario, progress=hold).served))
+        thread.start()
+        assert solving.wait(60)
+        threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        started = time.monotonic()
+        try:
+            uavrelay.solve(scenario)
+            print("not interrupted")
+        except KeyboardInterrupt:
+            print("interrupted within 5 s", time.monotonic() - started < 5)
+        release.set()
+        thread.join()
+    """, timeout=90)
+    expect_ok(completed, "interrupted within 5 s True", "thread 3")
+
+
 def test_non_finite_plan_values_are_refused_naming_the_entry(tiny):
     # They used to be accepted and written as null: the file could not be read back.
     plan = uavrelay.equal_share_plan(tiny, "fd")
