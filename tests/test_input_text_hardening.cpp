@@ -105,6 +105,11 @@ TEST(ExperimentLimits, RunCountsAreCountedWithoutListingAndCapped) {
   EXPECT_EQ(count_runs(e), 60u);
   EXPECT_EQ(count_runs(e), enumerate_runs(e).size());
   EXPECT_TRUE(too_many_runs_problem(e).empty());
+  // Without an x axis there is one point.
+  const Experiment one_point = experiment_from_json_text(R"({"format": "uavrelay-experiment/1", "figure": "t",
+    "preset": "paper-default", "methods": ["sca"], "duplex": ["fd", "hd"], "seeds": 3})");
+  EXPECT_EQ(count_runs(one_point), 6u);
+  EXPECT_EQ(count_runs(one_point), enumerate_runs(one_point).size());
   set_seed_count(e, 8334);  // 12 runs per seed: 100008 > 100000
   EXPECT_EQ(too_many_runs_problem(e),
             "8334 seeds make 100008 runs (12 per seed); an experiment has at most 100000 runs, so at most 8333 seeds "
