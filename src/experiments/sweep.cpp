@@ -230,6 +230,9 @@ Experiment sweep_experiment(const SweepOptions& o) {
     if (!e.scenario_files.empty() && static_cast<std::size_t>(*o.seeds) > e.scenario_files.size())
       throw InputError({{"seeds", "must be <= " + std::to_string(e.scenario_files.size()) + " for " + o.experiment_path +
                                       ": seed s runs its s-th scenario file (a fixed scenario has nothing random)"}});
+    // Named here as the option: every run is listed in memory before the sweep starts.
+    if (const std::string too_many = too_many_runs_problem(e); !too_many.empty())
+      throw InputError({{"seeds", too_many}});
   }
   if (o.jobs < 1) throw InputError({{"jobs", "must be >= 1, got " + std::to_string(o.jobs)}});
   if (o.dir.empty()) throw InputError({{"dir", std::string("give the sweep directory")}});
