@@ -534,10 +534,12 @@ fs::path scenario_experiment_dir(const std::string& name, const std::string& exp
 }
 
 // A small experiment on the two drops: `fields` are extra top-level members.
+// A JSON object may not repeat a key, so the default "solver" object is left out where
+// `fields` brings its own.
 std::string own_experiment(const std::string& fields) {
-  return R"({"format": "uavrelay-experiment/1", "figure": "own", "methods": ["sca"], "duplex": ["fd"],
-             "solver": {"time_limit_s": 20}, )" +
-         fields + "}";
+  const bool own_solver = fields.find("\"solver\"") != std::string::npos;
+  return R"({"format": "uavrelay-experiment/1", "figure": "own", "methods": ["sca"], "duplex": ["fd"], )" +
+         std::string(own_solver ? "" : R"("solver": {"time_limit_s": 20}, )") + fields + "}";
 }
 
 // Every problem of reading and checking `experiment` (in a folder with a.json and b.json).
