@@ -43,12 +43,13 @@ endif()
 option(UAVRELAY_BUILD_PYTHON "Build the Python module (build/python/uavrelay)" ${UAVRELAY_PYTHON_DEFAULT})
 
 # The library: everything under src/, public headers under include/uavrelay/.
+include(cmake/EmbedViewTemplate.cmake)
 file(GLOB_RECURSE UAVRELAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(uavrelay STATIC ${UAVRELAY_SOURCES})
 add_library(uavrelay::uavrelay ALIAS uavrelay)
 target_include_directories(uavrelay
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${UAVRELAY_GENERATED_DIR})
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
 # Ipopt, CBC, SuiteSparse and nlohmann_json are private dependencies: no public header
 # includes them.

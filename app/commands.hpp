@@ -27,6 +27,7 @@ void register_solve(CLI::App& app, int& exit_code);
 void register_simulate(CLI::App& app, int& exit_code);
 void register_sweep(CLI::App& app, int& exit_code);  // sweep, merge, plot
 void register_bound(CLI::App& app, int& exit_code);
+void register_view(CLI::App& app, int& exit_code);
 
 // Refuses (InputError naming `flag`, exit 2) when the output path `output` is the same file
 // as one of `inputs` (also through another spelling or a link): writing would destroy it.

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   register_simulate(app, exit_code);
   register_sweep(app, exit_code);
   register_bound(app, exit_code);
+  register_view(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,74 @@
+// `uavrelay view SCENARIO PLAN [-o PAGE.html] [--allow-invalid]`: writes the self-contained
+// HTML page that plays the mission slot by slot (docs/VIEW.md). Exit 0 written, 1 the plan
+// is invalid (without --allow-invalid), 2 bad input, 4 the page could not be written.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "uavrelay/evaluate.hpp"
+#include "uavrelay/plan.hpp"
+#include "uavrelay/scenario.hpp"
+#include "uavrelay/view.hpp"
+
+namespace uavrelay::cli {
+
+namespace {
+
+struct ViewSettings {
+  std::string scenario_path;
+  std::string plan_path;
+  std::string output_path;  // empty: the plan's path with .html for .json
+  bool allow_invalid = false;
+};
+
+void require_readable(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw InputError({{path, "cannot open the file for reading"}});
+}
+
+std::string default_output(const std::string& plan_path) {
+  std::filesystem::path path(plan_path);
+  if (path.extension() == ".json") path.replace_extension();
+  return path.string() + ".html";
+}
+
+int run_view(const ViewSettings& settings) {
+  require_readable(settings.scenario_path);
+  require_readable(settings.plan_path);
+  const std::string out = settings.output_path.empty() ? default_output(settings.plan_path) : settings.output_path;
+  refuse_output_onto_input("-o", out, {settings.scenario_path, settings.plan_path});
+  const Scenario scenario = read_scenario(settings.scenario_path);
+  const Plan plan = read_plan(settings.plan_path);
+  check_plan_shape(scenario, plan);
+  const Evaluation evaluation = evaluate(scenario, plan);
+  if (!evaluation.valid && !settings.allow_invalid) {
+    std::cerr << evaluation_report(scenario, evaluation);
+    std::cerr << "error: " << settings.plan_path
+              << ": the plan does not pass the evaluator (reasons above); no page written (--allow-invalid to view it anyway)\n";
+    return kExitInvalidPlan;
+  }
+  write_text_output(mission_view_html(scenario, plan, evaluation), out);
+  std::cout << "page " << out << " (" << scenario.slots << " slots, served " << evaluation.served << " of "
+            << scenario.num_devices() << (evaluation.valid ? "" : ", INVALID plan") << ")\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_view(CLI::App& app, int& exit_code) {
+  auto settings = std::make_shared<ViewSettings>();
+  auto* sub = app.add_subcommand(
+      "view", "write one self-contained HTML page that plays the mission slot by slot (map, states, cache, timeline)");
+  sub->add_option("scenario", settings->scenario_path, "Scenario file (uavrelay-scenario/1)")->required();
+  sub->add_option("plan", settings->plan_path, "Plan file (uavrelay-plan/1)")->required();
+  sub->add_option("-o,--output", settings->output_path, "The page to write (default: the plan's name with .html)");
+  sub->add_flag("--allow-invalid", settings->allow_invalid,
+                "Write the page of a plan that does not pass the evaluator (by default it is refused with exit 1)");
+  sub->footer("Exit status: 0 page written, 1 the plan does not pass the evaluator (see --allow-invalid), "
+              "2 unreadable or invalid input, 4 the page could not be written. See docs/VIEW.md.");
+  sub->callback([settings, &exit_code] { exit_code = run_guarded([settings] { return run_view(*settings); }); });
+}
+
+}  // namespace uavrelay::cli
