@@ -18,7 +18,9 @@ build: configure
 run: build
 	bash scripts/run-default.sh $(BUILD)/uavrelay out
 
+# The tests also drive the mission page in headless Chromium (installed here, not for `run`).
 test: build
+	bash scripts/install-deps.sh --browser
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # A real one-node Slurm cluster on localhost runs docs/slurm-array.sbatch (installs slurm-wlm

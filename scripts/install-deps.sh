@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package uavrelay needs. Idempotent and non-interactive:
 # packages already present are skipped, so a second run does nothing.
+#   --browser  also Chromium, its driver and Selenium: the browser test of the mission page
+#              (tests/python/test_view_browser.py; `make test` passes it, `make run` does not)
 set -euo pipefail
 
 packages=(
@@ -15,6 +17,12 @@ packages=(
   python3 python3-matplotlib # plots
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python module and its tests
 )
+for argument in "$@"; do
+  case "$argument" in
+    --browser) packages+=(chromium chromium-driver python3-selenium) ;;  # headless Chromium for the page test
+    *) echo "install-deps: unknown option $argument (known: --browser)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
