@@ -21,8 +21,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 # SuiteSparse AMD + LDL: the sparse LDL^T of the interior-point backend (Debian libsuitesparse-dev).
 find_path(SUITESPARSE_INCLUDE_DIR ldl.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(SUITESPARSE_LDL_LIBRARY ldl REQUIRED)
-find_library(SUITESPARSE_AMD_LIBRARY amd REQUIRED)
+include(cmake/uavrelayLinkDependencies.cmake)  # uavrelay_deps::ldl, uavrelay_deps::amd
 
 # The Python module (docs/PYTHON.md), for Debian's /usr/bin/python3 unless Python_EXECUTABLE
 # names another interpreter (a pyenv python3 on PATH would otherwise be found first). ON when
@@ -55,7 +54,7 @@ target_compile_options(uavrelay PRIVATE -Wall -Wextra)
 # includes them.
 target_include_directories(uavrelay SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(uavrelay PUBLIC Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CBC ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CBC uavrelay_deps::ldl uavrelay_deps::amd)
 # The Python extension is a shared object that links the library in.
 if(UAVRELAY_BUILD_PYTHON)
   set_target_properties(uavrelay PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -68,6 +67,8 @@ set_target_properties(uavrelay_cli PROPERTIES OUTPUT_NAME uavrelay RUNTIME_OUTPU
 target_compile_options(uavrelay_cli PRIVATE -Wall -Wextra)
 target_link_libraries(uavrelay_cli PRIVATE uavrelay)
 target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+include(cmake/Install.cmake)
 
 if(UAVRELAY_BUILD_PYTHON)
   if(NOT pybind11_FOUND)

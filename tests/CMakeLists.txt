@@ -46,3 +46,10 @@ if(UAVRELAY_BUILD_PYTHON)
   set_tests_properties(python_quickstart PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
+
+# `cmake --install` into a temporary prefix, and the README's C++ example built against it.
+add_test(NAME install_tree
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_tree -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.cmake)
+set_tests_properties(install_tree PROPERTIES TIMEOUT 300)
