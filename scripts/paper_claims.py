@@ -4,7 +4,7 @@
     /usr/bin/python3 scripts/paper_claims.py [--results DIR] [--out FILE.md]
 
 Reads DIR/figN.csv (default docs/results: the committed raw rows of every sweep) and prints,
-for every claim the paper makes in Section V (FIGURES.md), the points it is about: mean ± 95 %
+for every claim the paper makes in Section V (docs/PAPER.md), the points it is about: mean ± 95 %
 CI over the seeds (n), computed exactly as `uavrelay plot` computes its tables
 (scripts/plot_sweep.py: a run without a certified plan counts as 0 when it is
 no-feasible-start and is left out otherwise). A figure whose CSV is missing is reported as not

@@ -6,8 +6,9 @@
 #
 # Writes to OUTDIR: default-scenario.json, default-{fd,hd}.plan.json,
 # default-{fd,hd}.iterations.csv, default-{fd,hd}.solve.txt (the solve summaries),
-# default-{fd,hd}.evaluation.json, default-summary.txt and
-# default-trajectories.png. Exits non-zero as soon as any step fails.
+# default-{fd,hd}.evaluation.json, default-{fd,hd}.html (the missions to play in a browser,
+# docs/VIEW.md), default-summary.txt and default-trajectories.png. Exits non-zero as soon as
+# any step fails.
 # PYTHON (default /usr/bin/python3) must have matplotlib.
 set -euo pipefail
 
@@ -79,7 +80,15 @@ w = max(12, max(len(c) for col in cols for c in col))
 print(f"{'':<{w0}}  {'FD':>{w}}  {'HD':>{w}}")
 for i, r in enumerate(rows):
     print(f"{r:<{w0}}  {cols[0][i]:>{w}}  {cols[1][i]:>{w}}")
+print("why HD serves " + cols[1][0].split()[0] + " where the paper has 13: the paper's schedule (penalty from the first "
+      "iteration, --set relaxation_iterations=0) serves 17 on this drop; relaxing first serves all 20, proven optimal "
+      "by the upper bound (docs/RESULTS.md, Fig. 3)")
 EOF
+
+for duplex in fd hd; do
+  step "view ${duplex^^} -> $out/default-$duplex.html (open it in a browser)"
+  "$cli" view "$scenario" "$out/default-$duplex.plan.json" -o "$out/default-$duplex.html" > /dev/null
+done
 
 png=$out/default-trajectories.png
 step "draw $png"

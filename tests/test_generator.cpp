@@ -1,5 +1,5 @@
 // The scenario generator: reproducible bytes, the presets' ranges (docs/MODEL.md defaults and
-// FIGURES.md rows), the area rule, --set overrides, and its documented engine and draw order.
+// docs/PAPER.md rows), the area rule, --set overrides, and its documented engine and draw order.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -46,7 +46,7 @@ std::string all_messages(const std::vector<InputProblem>& problems) {
   return text;
 }
 
-// What each preset must produce, written down from docs/MODEL.md "Defaults" and FIGURES.md.
+// What each preset must produce, written down from docs/MODEL.md "Defaults" and docs/PAPER.md.
 struct PresetExpectation {
   std::string name;
   int devices, slots;

@@ -117,7 +117,7 @@ double linear_to_db(double linear);
 // Noise over the band when the file gives none: -174 dBm/Hz + 10 log10(B).
 double default_noise_w(double bandwidth_hz);
 
-// ---- Generator (docs/MODEL.md defaults, FIGURES.md presets) ----
+// ---- Generator (docs/MODEL.md defaults, docs/PAPER.md presets) ----
 // Presets: paper-default, fig3, fig6, fig7, fig8, fig10, fig11 (and fig4, fig5, fig9).
 // `overrides` are key=value settings (see generator_keys()); `seed` drives a fixed engine
 // (mt19937_64 with our own mapping to ranges), so the same inputs give the same scenario on

@@ -1,4 +1,4 @@
-// Random scenarios for the paper's experiments: docs/MODEL.md defaults, FIGURES.md presets, and
+// Random scenarios for the paper's experiments: docs/MODEL.md defaults, docs/PAPER.md presets, and
 // key=value overrides for the sweeps. The draws use std::mt19937_64 (its output sequence is
 // fixed by the C++ standard) with our own mapping to ranges, because the standard
 // distributions differ between library implementations; the same request therefore gives the
@@ -56,7 +56,7 @@ struct Preset {
   void (*apply)(GeneratorParams&);  // changes from the docs/MODEL.md defaults
 };
 
-// FIGURES.md rows; a figure with several curves carries its first (or only named) curve.
+// docs/PAPER.md rows; a figure with several curves carries its first (or only named) curve.
 const std::vector<Preset>& presets() {
   static const std::vector<Preset> table = {
       {"paper-default", [](GeneratorParams&) {}},
