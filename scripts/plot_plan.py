@@ -121,7 +121,8 @@ def draw(ax, scenario, plan, title, limits):
     ax.set_ylabel("y (m)")
     ax.grid(True, lw=0.4, alpha=0.5)
     ax.set_title(f"{title}: served {len(served)} / {len(devices)}")
-    ax.legend(loc="best", fontsize=7.5, framealpha=0.85)
+    # Below the map, never over the devices or the path.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=3, fontsize=7.5, frameon=False)
 
 
 def main():
@@ -157,8 +158,8 @@ def main():
         draw(axes[0][i], scenario, plan, panel_label(i, n, label), limits)
     fig.suptitle(f"scenario {scenario.get('name', args.scenario)}: K = {len(scenario['devices'])}, "
                  f"N = {slots}, slot {scenario.get('slot_s')} s", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(args.output, dpi=args.dpi)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))  # room for the suptitle above the panel titles
+    fig.savefig(args.output, dpi=args.dpi, bbox_inches="tight")
     print(f"wrote {args.output}")
 
 

@@ -9,8 +9,12 @@ and DIR/figures/<figure>.md (the same as a Markdown table, with what the paper r
 every DIR; copies the PNGs to OUTDIR and writes the Markdown of all DIRs, in order, to FILE.md
 (a results report) when asked.
 
-Line figures: the mean over seeds of the plot's y column at every x, with bars of
-1.96 * std / sqrt(n) (sample std; no bar when n = 1). y is served_percent (served / K * 100),
+Line figures: the mean over seeds of the plot's y column at every x, with bars of the 95 %
+confidence interval t(0.975, n - 1) * std / sqrt(n) (Student's t, sample std: at n = 3 the
+factor is 4.30, not 1.96; no bar when n = 1). Points of several series that coincide (means
+within 0.6 % of the y range) are drawn side by side, shifted a little along x, so that none
+hides another; a point where a
+run stopped on a time or iteration limit is ringed in red; legends sit outside the data. y is served_percent (served / K * 100),
 served, served_throughput_mbit or total_throughput_mbit. A run without a certified plan counts
 as 0 when its status is no-feasible-start (the method found no plan serving anyone); any other
 run without a plan (crashed, killed-timeout, error, ...) is left out of the mean and counted
@@ -143,6 +147,78 @@ def bound_series(rows, column, panels_by, scenario_key):
     return {key: {x: list(v.values()) for x, v in by_x.items()} for key, by_x in series.items()}
 
 
+# Student's t quantile t(0.975, df) for df = 1..30 (standard tables, 3 decimals).
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
+        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
+        2.045, 2.042]
+
+
+def t_quantile_975(df):
+    """t(0.975, df): the table up to 30, beyond it the Cornish-Fisher expansion around the normal
+    quantile (error below 1e-3 from df 31 on)."""
+    if df < 1:
+        raise ValueError("a t quantile needs at least 1 degree of freedom")
+    if df <= len(T975):
+        return T975[df - 1]
+    z = 1.959964
+    return z + (z ** 3 + z) / (4 * df) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * df ** 2)
+
+
+def coinciding_offsets(series, span, tolerance=0.0, share=0.012):
+    """{key: {x: x offset}} for series given in drawing order as (key, [(x, mean), ...]): at
+    every x, the series whose means there lie within `tolerance` of each other (and within 1e-9
+    relative: equal) would hide each other, so they are spread by multiples of share * span
+    around x, in drawing order; a point that coincides with none stays where it is."""
+    by_x = {}
+    for key, points in series:
+        for x, mean in points:
+            by_x.setdefault(x, []).append((key, mean))
+    offsets = {key: {} for key, _ in series}
+    for x, entries in by_x.items():
+        clusters = []
+        for key, mean in entries:
+            for cluster in clusters:
+                first = cluster[0][1]
+                if (first != first and mean != mean) or abs(first - mean) <= max(
+                        tolerance, 1e-9 * max(1.0, abs(first), abs(mean))):
+                    cluster.append((key, mean))
+                    break
+            else:
+                clusters.append([(key, mean)])
+        for cluster in clusters:
+            m = len(cluster)
+            for j, (key, _) in enumerate(cluster):
+                offsets[key][x] = (j - (m - 1) / 2.0) * share * span if m > 1 else 0.0
+    return offsets
+
+
+def limit_hits(rows, panels_by):
+    """{(panel, curve, label): {x: runs that stopped on a time or iteration limit}}."""
+    hits = {}
+    for row in rows:
+        if row.get("status") not in LIMIT_STATUSES:
+            continue
+        try:
+            x = float(row["x"]) if row["x"] != "" else 0.0
+        except ValueError:
+            continue
+        panel = {"duplex": row["duplex"].upper(), "method": row["label"], "curve": row["curve"]}.get(panels_by, "")
+        by_x = hits.setdefault((panel, row["curve"], row["label"]), {})
+        by_x[x] = by_x.get(x, 0) + 1
+    return hits
+
+
+def legend_outside(ax, location=None, below=False):
+    """The legend outside the axes, never over the data: at their right, or below them (figures
+    with several panels side by side), unless the experiment names a place."""
+    if location:
+        ax.legend(fontsize=8, loc=location)
+    elif below:
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
+    else:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, frameon=False)
+
+
 def mean_ci(values):
     n = len(values)
     if n == 0:
@@ -151,7 +227,7 @@ def mean_ci(values):
     if n == 1:
         return mean, 0.0
     var = sum((v - mean) ** 2 for v in values) / (n - 1)
-    return mean, 1.96 * math.sqrt(var) / math.sqrt(n)
+    return mean, t_quantile_975(n - 1) * math.sqrt(var) / math.sqrt(n)
 
 
 def method_rank(label):
@@ -213,12 +289,24 @@ def plot_lines(experiment, rows, out_png):
     panels = sorted({k[0] for k in keys}, key=lambda p: (method_rank(p), p))
     if not panels:
         panels = [""]
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.4 * len(panels), 4.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(panels), figsize=(8.6 if len(panels) == 1 else 6.4 * len(panels), 4.8),
+                             squeeze=False)
     labels_all = sorted({k[2] for k in keys}, key=method_rank)
     scenario_key = scenario_keys(experiment)
     bound_values = bound_series(rows, column, plot.get("panels", "none"), scenario_key)
     bounds = {key: {x: mean_ci(v)[0] for x, v in by_x.items()} for key, by_x in bound_values.items()}
     duplex_of = {(r["curve"], r["label"]): r["duplex"].upper() for r in rows}
+    hits = limit_hits(rows, plot.get("panels", "none"))
+    all_x = [x * x_scale for key in keys for x in stats[key]]
+    all_y = [v[0] for key in keys for v in stats[key].values() if v[0] == v[0]]
+    # Means closer than 0.6 % of the y range overlap on the page: those are spread along x.
+    y_tolerance = 0.006 * ((max(all_y) - min(all_y)) if all_y else 0.0)
+    offsets = {}  # per panel: series of different panels never hide each other
+    for panel in panels:
+        offsets.update(coinciding_offsets(
+            [(key, [(x, stats[key][x][0]) for x in sorted(stats[key])]) for key in keys if key[0] == panel],
+            (max(all_x) - min(all_x)) if len(set(all_x)) > 1 else 1.0, y_tolerance))
+    limit_labelled = shifted = False
     for pi, panel in enumerate(panels):
         ax = axes[0][pi]
         pkeys = [k for k in keys if k[0] == panel]
@@ -244,9 +332,17 @@ def plot_lines(experiment, rows, out_png):
                 color = f"C{li % 10}"
                 style = "-" if len(curves_here) <= 1 else LINESTYLES[curves_here.index(curve) % len(LINESTYLES)]
                 marker = MARKERS[li % len(MARKERS)]
-            ax.errorbar([x * x_scale for x in xs], means, yerr=cis, color=color, linestyle=style, marker=marker,
+            shift = offsets.get(key, {})
+            ax.errorbar([x * x_scale + shift.get(x, 0.0) for x in xs], means, yerr=cis, color=color, linestyle=style, marker=marker,
                         markersize=5, capsize=3, linewidth=1.4,
                         label=series_name(curve, label, curve_labels, len(curves_here), len(labels)))
+            shifted = shifted or any(shift.values())
+            limited = [(x * x_scale + shift.get(x, 0.0), stats[key][x][0]) for x in xs if hits.get(key, {}).get(x)]
+            if limited:
+                ax.scatter([p[0] for p in limited], [p[1] for p in limited], s=140, facecolors="none",
+                           edgecolors="crimson", linewidths=1.3, zorder=5,
+                           label=None if limit_labelled else "a run stopped on a limit")
+                limit_labelled = True
             bound_key = (panel, scenario_key.get(curve, curve), duplex_of.get((curve, label), ""))
             if bound_key in bounds:
                 by_x = bounds.pop(bound_key)  # once per curve and mode
@@ -266,12 +362,13 @@ def plot_lines(experiment, rows, out_png):
         ax.grid(True, alpha=0.3)
         if panel and len(panels) > 1:
             ax.set_title(f"({chr(ord('a') + pi)}) {panel}")
-        ax.legend(fontsize=8, loc=plot.get("legend", "best"))
+        legend_outside(ax, plot.get("legend"), below=len(panels) > 1)
     n_seeds = len({r["seed"] for r in rows})
     fig.suptitle(f"{textwrap.fill(experiment.get('title', experiment.get('figure', '')), 70)}\n"
-                 f"(mean over the seeds of each point, up to {n_seeds}; bars: 95 % CI)", fontsize=10)
+                 f"(mean over the seeds of each point, up to {n_seeds}; bars: 95 % CI, Student's t"
+                 f"{'; coinciding points side by side' if shifted else ''})", fontsize=10)
     fig.tight_layout()
-    fig.savefig(out_png, dpi=150)
+    fig.savefig(out_png, dpi=150, bbox_inches="tight")
     plt.close(fig)
     return stats, keys, curve_labels, column, x_scale, bound_values
 
@@ -448,7 +545,7 @@ def main():
         parts = []
         if len(sections) > 1:
             parts.append("## Results\n\nMeans over seeds with 95 % confidence intervals "
-                         "(1.96 std / sqrt(n)); n = seeds counted per point.\n")
+                         "(Student's t: t(0.975, n - 1) std / sqrt(n)); n = seeds counted per point.\n")
         for figure, text in sections:
             if args.out:  # link the copied PNG under the section's heading
                 png = os.path.relpath(os.path.abspath(os.path.join(args.out, figure + ".png")),

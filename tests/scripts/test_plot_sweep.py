@@ -81,13 +81,13 @@ def write_csv(path, rows):
 
 def test_paper_claims_reports_the_mean_and_ci_of_each_point(tmp_path):
     # Fig. 7's first claim: FD at C 400, S_k [10, 30]. Served 8, 9, 10 of 10: mean 90 %, sample
-    # std 10 %, CI 1.96 * 10 / sqrt(3) = 11.3 %.
+    # std 10 %, CI t(0.975, 2) * 10 / sqrt(3) = 4.303 * 5.774 = 24.8 %.
     rows = [row(400, "S10-30", "FD", s, 7 + s, 10) for s in (1, 2, 3)]
     rows += [row(400, "S10-30", "HD", 1, 4, 10), row(100, "S10-30", "FD", 1, 1, 10)]
     write_csv(tmp_path / "fig7.csv", rows)
     out = subprocess.run([sys.executable, os.path.join(SCRIPTS, "paper_claims.py"), "--results", str(tmp_path)],
                          check=True, capture_output=True, text=True).stdout
-    assert "| FD % at C 400, S_k 10-30 | 85 | 90.0 ± 11.3 % (n 3) |" in out
+    assert "| FD % at C 400, S_k 10-30 | 85 | 90.0 ± 24.8 % (n 3) |" in out
     assert "| HD % at C 400, S_k 10-30 | 40 | 40.0 ± 0.0 % (n 1) |" in out
     assert "| upper bound FD % at C 400, S_k 10-30 |  | 100 ± 0 (n 3) |" in out
     assert "fig4.csv not found" in out
