@@ -1,6 +1,8 @@
 # Thin front over CMake. `make run` and `make test` do all the set-up themselves.
 BUILD ?= build
 JOBS  ?= 2
+# The nested makes of the CMake build print no "Entering directory" line per target.
+MAKEFLAGS += --no-print-directory
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 .PHONY: deps configure build run test test-slurm bench clean
@@ -15,7 +17,10 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The main job: solve the built-in default scenario in FD and HD, write plans and a picture to out/.
-run: build
+# It needs the command-line tool only, so only the library and the tool are built (not the tests,
+# benchmarks, examples and the Python module: `make build` or `make test` builds those).
+run: configure
+	cmake --build $(BUILD) -j $(JOBS) --target uavrelay_cli
 	bash scripts/run-default.sh $(BUILD)/uavrelay out
 
 # The tests also drive the mission page in headless Chromium (installed here, not for `run`).

@@ -2,6 +2,9 @@
 # the compiled extension _uavrelay, so `PYTHONPATH=build/python python3 -c 'import uavrelay'`.
 set(UAVRELAY_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/uavrelay)
 
+# No link-time optimization (pybind11's default in Release): the module is a thin front over the
+# library, and its LTO link was the slowest step of a fresh build.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(uavrelay_python MODULE src/module.cpp src/view.cpp)
 set_target_properties(uavrelay_python PROPERTIES
   OUTPUT_NAME _uavrelay

@@ -11,7 +11,9 @@ foreach(src ${UAVRELAY_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE uavrelay nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     UAVRELAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}" UAVRELAY_CLI="$<TARGET_FILE:uavrelay_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # NO_PRETTY_VALUES: a parameterized test is named by its name generator ("…/fd_served"),
+  # not followed by "# GetParam() = 24-byte object <04-20 …>".
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 endforeach()
 
 # Command-line tests: every tests/cli_*.cmake adds CTest cases that run build/uavrelay.
