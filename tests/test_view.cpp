@@ -205,5 +205,19 @@ TEST(MissionView, AnInvalidPlanShowsItsViolations) {
   EXPECT_NE(data["evaluation"]["violations"][0].get<std::string>().find("served-claim"), std::string::npos);
 }
 
+TEST(MissionView, AMissionTooLargeForABrowserIsRefusedByName) {
+  // 2 devices x 600,000 slots: 1.2e6 device-slots, above the page's 1e6 (about 70 MB of HTML).
+  Scenario s = testing::default_scenario(600000);
+  s.devices = {testing::make_device("a", {0, 0}, 1, 1, 2), testing::make_device("b", {0, 0}, 1, 1, 2)};
+  try {
+    mission_view_html(s, Plan{}, Evaluation{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].path, "plan");
+    EXPECT_NE(e.problems()[0].message.find("2 devices x 600000 slots"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace uavrelay

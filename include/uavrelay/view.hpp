@@ -63,9 +63,14 @@ std::string timeline_to_csv(const MissionTimeline& timeline);
 // "served", "outcome", "state": [N names], "uplink_bps": [N], ...}]}
 std::string timeline_to_json_text(const MissionTimeline& timeline);
 
+// The largest mission a page draws, in devices x slots: every device-slot adds about 60 bytes
+// to the page (7 numbers), so this keeps a page below about 60 MB, what a browser still plays.
+constexpr double kMaxViewDeviceSlots = 1e6;
+
 // The self-contained HTML page of a mission: no network access (its script and style are
 // inline), the data of every slot embedded. Shows whatever `evaluation` says, also an
 // invalid plan (with its violations in a banner): refusing one is the caller's choice.
+// A mission above kMaxViewDeviceSlots is refused (InputError naming "plan").
 std::string mission_view_html(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation);
 
 // Writes a page (or any text) atomically: the old file or the whole new one, never half.

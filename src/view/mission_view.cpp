@@ -111,6 +111,15 @@ nlohmann::json view_data(const Scenario& scenario, const Plan& plan, const Evalu
 }  // namespace
 
 std::string mission_view_html(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation) {
+  const double device_slots = static_cast<double>(scenario.num_devices()) * scenario.slots;
+  if (device_slots > kMaxViewDeviceSlots) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "a page of %d devices x %d slots (%.0f device-slots) is too large to play in a browser; the viewer "
+                  "draws at most %.0f (evaluate --per-slot gives the numbers of any size)",
+                  scenario.num_devices(), scenario.slots, device_slots, kMaxViewDeviceSlots);
+    throw InputError({{"plan", text}});
+  }
   std::string page = view::kMissionViewTemplate;
   const std::size_t marker = page.find(kDataMarker);
   if (marker == std::string::npos) throw std::logic_error("the mission page template has no data marker");
