@@ -1,5 +1,5 @@
 """The mission page of `uavrelay view` in a real browser: Debian's Chromium, headless, driven by
-chromium-driver through python3-selenium (scripts/install-deps.sh installs all three). The page is
+chromium-driver through python3-selenium (scripts/install-deps.sh --browser installs all three). The page is
 loaded from its file, the slot slider is stepped by the keyboard as a user would, and what the
 page shows is compared with the evaluator: at the last slot the "delivered" count is the served
 count and the rest are "missed"; a screenshot of the page and of its map are not blank.
@@ -31,7 +31,7 @@ except ImportError:  # pragma: no cover - depends on the machine
 missing = [name for name, found in (("chromium", CHROMIUM), ("chromium-driver (chromedriver)", DRIVER),
                                     ("python3-selenium", webdriver)) if not found]
 pytestmark = pytest.mark.skipif(bool(missing), reason="the browser test needs Debian's " + ", ".join(missing) +
-                                " (bash scripts/install-deps.sh installs them)")
+                                " (bash scripts/install-deps.sh --browser installs them)")
 
 STATES = ("waiting", "uploading", "collected", "delivering", "delivered", "missed")
 
