@@ -21,8 +21,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 # SuiteSparse AMD + LDL: the sparse LDL^T of the interior-point backend (Debian libsuitesparse-dev).
 find_path(SUITESPARSE_INCLUDE_DIR ldl.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(SUITESPARSE_LDL_LIBRARY ldl REQUIRED)
-find_library(SUITESPARSE_AMD_LIBRARY amd REQUIRED)
+include(cmake/uavrelayLinkDependencies.cmake)  # uavrelay_deps::ldl, uavrelay_deps::amd
 
 # The Python module (docs/PYTHON.md), for Debian's /usr/bin/python3 unless Python_EXECUTABLE
 # names another interpreter (a pyenv python3 on PATH would otherwise be found first). ON when
@@ -43,18 +42,19 @@ endif()
 option(UAVRELAY_BUILD_PYTHON "Build the Python module (build/python/uavrelay)" ${UAVRELAY_PYTHON_DEFAULT})
 
 # The library: everything under src/, public headers under include/uavrelay/.
+include(cmake/EmbedViewTemplate.cmake)
 file(GLOB_RECURSE UAVRELAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(uavrelay STATIC ${UAVRELAY_SOURCES})
 add_library(uavrelay::uavrelay ALIAS uavrelay)
 target_include_directories(uavrelay
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${UAVRELAY_GENERATED_DIR})
 target_compile_options(uavrelay PRIVATE -Wall -Wextra)
 # Ipopt, CBC, SuiteSparse and nlohmann_json are private dependencies: no public header
 # includes them.
 target_include_directories(uavrelay SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(uavrelay PUBLIC Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CBC ${SUITESPARSE_LDL_LIBRARY} ${SUITESPARSE_AMD_LIBRARY})
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CBC uavrelay_deps::ldl uavrelay_deps::amd)
 # The Python extension is a shared object that links the library in.
 if(UAVRELAY_BUILD_PYTHON)
   set_target_properties(uavrelay PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -67,6 +67,8 @@ set_target_properties(uavrelay_cli PROPERTIES OUTPUT_NAME uavrelay RUNTIME_OUTPU
 target_compile_options(uavrelay_cli PRIVATE -Wall -Wextra)
 target_link_libraries(uavrelay_cli PRIVATE uavrelay)
 target_link_libraries(uavrelay_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+include(cmake/Install.cmake)
 
 if(UAVRELAY_BUILD_PYTHON)
   if(NOT pybind11_FOUND)

@@ -11,7 +11,9 @@ foreach(src ${UAVRELAY_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE uavrelay nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     UAVRELAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}" UAVRELAY_CLI="$<TARGET_FILE:uavrelay_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # NO_PRETTY_VALUES: a parameterized test is named by its name generator ("…/fd_served"),
+  # not followed by "# GetParam() = 24-byte object <04-20 …>".
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 endforeach()
 
 # Command-line tests: every tests/cli_*.cmake adds CTest cases that run build/uavrelay.
@@ -46,3 +48,10 @@ if(UAVRELAY_BUILD_PYTHON)
   set_tests_properties(python_quickstart PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
+
+# `cmake --install` into a temporary prefix, and the README's C++ example built against it.
+add_test(NAME install_tree
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_tree -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.cmake)
+set_tests_properties(install_tree PROPERTIES TIMEOUT 300)
