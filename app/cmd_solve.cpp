@@ -47,6 +47,13 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
     std::printf("%-22s %d\n", "min served", r.min_served);
     std::printf("%-22s %.3f Mbit (max-served start)\n", "start throughput", r.start_total_throughput_mbit);
   }
+  if (r.plan.delivery_target > 0 && r.plan.summary.guaranteed) {
+    std::printf("%-22s %d devices delivered with probability >= %g (Wilson 95 %% bound, %d trials, seed %d)\n",
+                "guaranteed", *r.plan.summary.guaranteed, r.plan.delivery_target, settings.delivery_trials,
+                settings.delivery_seed);
+    std::printf("%-22s %.4f devices, %.3f Mbit (whole deliveries under fading)\n", "expected delivered",
+                r.plan.summary.expected_delivered_devices.value_or(0), r.plan.summary.expected_delivered_mbit.value_or(0));
+  }
   std::printf("%-22s %.1f / %.1f Mbit\n", "max cache", r.evaluation.max_cache_bits / 1e6, scenario.cache_bits / 1e6);
   std::printf("%-22s %d SCA, %d subproblem\n", "iterations", r.sca_iterations, r.ipopt_iterations);
   std::printf("%-22s %.2f s\n", "time", r.solve_s);

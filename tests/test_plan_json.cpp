@@ -59,7 +59,7 @@ Plan make_plan(int slots, int num_devices) {
     }
     plan.devices.push_back(d);
   }
-  plan.summary = {1, 12.5, 13.0625, 0.84, 23};
+  plan.summary = {1, 12.5, 13.0625, 0.84, 23, std::nullopt, std::nullopt, std::nullopt};
   return plan;
 }
 

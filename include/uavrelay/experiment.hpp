@@ -111,6 +111,11 @@ struct ResultRow {
   // Max-throughput runs: no plan delivers more total (hence served) throughput than this
   // (Mbit; docs/BOUND.md). Unset for max-served runs and when the bound is not computed.
   std::optional<double> throughput_upper_bound_mbit;
+  // Runs with the solver setting delivery_target > 0 (docs/ALGORITHM.md "Delivery target"):
+  // devices guaranteed, and the devices and Mbit expected to arrive whole under fading. Unset
+  // otherwise.
+  std::optional<int> guaranteed;
+  std::optional<double> expected_delivered_devices, expected_delivered_mbit;
   std::string status;              // solver status, or "crashed", "killed-timeout", "error"
   int sca_iterations = 0, ipopt_iterations = 0;
   double solve_s = 0;              // the solver's time

@@ -1,6 +1,7 @@
 // A plan: trajectory, bandwidth and power of every link in every slot (docs/FILES.md).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,20 @@ Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex
 // Last uplink slot over all devices, e_max.
 int last_uplink_slot(const Scenario& scenario);
 
+// A device's entry of the delivery certificate (Settings::delivery_target; docs/FILES.md):
+// the fraction of fading trials in which its whole data arrived, the Wilson 95 % lower bound of
+// that probability, and whether the bound meets the plan's delivery_target. Informative, like
+// the summary: the evaluator does not read it; `uavrelay simulate` recomputes the probability.
+struct DeviceDelivery {
+  double probability = 0;
+  double lower_bound = 0;
+  bool guaranteed = false;
+};
+
 struct DevicePlan {
   std::string id;
   bool served = false;                    // the plan's claim; the evaluator decides
+  std::optional<DeviceDelivery> delivery; // set on every device when the plan has a delivery_target
   std::vector<double> uplink_bandwidth;   // a1[k][n], n = 0..N-1 (slot n+1)
   std::vector<double> uplink_power_w;     // p1[k][n] (W)
   std::vector<double> downlink_bandwidth; // a2[k][n]
@@ -47,6 +59,11 @@ struct PlanSummary {
   double total_throughput_mbit = 0;
   double solve_s = 0;
   int iterations = 0;
+  // Plans with a delivery_target only: devices guaranteed, and the expected number of devices
+  // and Mbit delivered whole under fading (sum of p_k, sum of S_k p_k).
+  std::optional<int> guaranteed;
+  std::optional<double> expected_delivered_devices;
+  std::optional<double> expected_delivered_mbit;
 };
 
 struct Plan {
@@ -54,6 +71,9 @@ struct Plan {
   Duplex duplex = Duplex::FD;
   Objective objective = Objective::MaxServed;
   std::string method = "sca";
+  // The delivery probability a device must reach to count as guaranteed (docs/FILES.md);
+  // 0 = the plan carries no delivery certificate.
+  double delivery_target = 0;
   std::vector<Vec2> trajectory_m;  // q[n], N points
   std::vector<DevicePlan> devices; // in the scenario's order
   PlanSummary summary;

@@ -149,6 +149,20 @@ struct Settings {
   // like every setting. Settings::validate has Ipopt check every name and value.
   std::string ipopt_options;
 
+  // ---- Delivery under fading (include/uavrelay/robust.hpp, docs/ALGORITHM.md "Delivery target") ----
+  // 0 = off (the nominal plan). P in (0, 1): solve maximizes the devices delivered whole with
+  // probability >= P under the scenario's fading (channel.rician_k_db), certified by simulation.
+  double delivery_target = 0;
+  // true: the margin loop; false: the nominal plan with its delivery certificate only.
+  bool delivery_robust = true;
+  // Fading trials and seed of every delivery estimate (a Wilson 95 % bound over >= 10,000).
+  int delivery_trials = 10000;
+  int delivery_seed = 1;
+  // The FD loop gain in those trials: "none" (|g_U|^2 = 1) or "rayleigh", as `simulate` has it.
+  std::string delivery_loop_fading = "none";
+  // Solves of the margin loop, at most, the nominal one included.
+  int delivery_max_solves = 6;
+
   // Every problem found, as "field: message" (empty = valid).
   std::vector<std::string> validate() const;
 };
@@ -232,6 +246,9 @@ struct SolveResult {
   double throughput_gap_mbit = -1;
   std::string bound_method;   // BoundResult::method ("milp", "milp-time-limit", "knapsack")
   double bound_s = 0;
+  // Settings::delivery_target > 0: the margin loop's record (a JSON object: the certificate's
+  // trials, seed and fading, and every candidate plan's margins and counts), for provenance.
+  std::string delivery_json;
 };
 
 // The provenance object a plan records of its solve, as JSON text: `tool`, status, message,

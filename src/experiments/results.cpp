@@ -102,7 +102,8 @@ bool parse_bool(const std::string& text, const std::string& what) {
 // Columns added after results were first committed: a table or result.json without them still
 // reads (the value is then unset).
 bool is_optional_column(const std::string& column) {
-  return column == "upper_bound" || column == "throughput_upper_bound_mbit";
+  return column == "upper_bound" || column == "throughput_upper_bound_mbit" || column == "guaranteed" ||
+         column == "expected_delivered_devices" || column == "expected_delivered_mbit";
 }
 
 // Field access by column name, as text.
@@ -128,6 +129,9 @@ std::vector<std::string> row_fields(const ResultRow& r) {
           std::to_string(r.min_served),
           opt_int(r.upper_bound),
           opt_num(r.throughput_upper_bound_mbit),
+          opt_int(r.guaranteed),
+          opt_num(r.expected_delivered_devices),
+          opt_num(r.expected_delivered_mbit),
           r.status,
           std::to_string(r.sca_iterations),
           std::to_string(r.ipopt_iterations),
@@ -155,6 +159,12 @@ void set_field(ResultRow& r, const std::string& column, const std::string& v, co
   else if (column == "upper_bound") r.upper_bound = v.empty() ? std::nullopt : std::optional<int>(static_cast<int>(parse_integer(v, what)));
   else if (column == "throughput_upper_bound_mbit")
     r.throughput_upper_bound_mbit = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
+  else if (column == "guaranteed")
+    r.guaranteed = v.empty() ? std::nullopt : std::optional<int>(static_cast<int>(parse_integer(v, what)));
+  else if (column == "expected_delivered_devices")
+    r.expected_delivered_devices = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
+  else if (column == "expected_delivered_mbit")
+    r.expected_delivered_mbit = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
   else if (column == "status") r.status = v;
   else if (column == "sca_iterations") r.sca_iterations = static_cast<int>(parse_integer(v, what));
   else if (column == "ipopt_iterations") r.ipopt_iterations = static_cast<int>(parse_integer(v, what));
@@ -178,8 +188,8 @@ const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> columns = {
       "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K",
       "certified", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit", "min_served",
-      "upper_bound", "throughput_upper_bound_mbit",
-      "status", "sca_iterations", "ipopt_iterations", "solve_s", "wall_s"};
+      "upper_bound", "throughput_upper_bound_mbit", "guaranteed", "expected_delivered_devices",
+      "expected_delivered_mbit", "status", "sca_iterations", "ipopt_iterations", "solve_s", "wall_s"};
   return columns;
 }
 
@@ -243,7 +253,8 @@ std::string result_to_json_text(const ResultRow& r) {
     else if (c == "certified")
       j[c] = r.certified;
     else if (c == "served" || c == "served_percent" || c == "served_throughput_mbit" || c == "total_throughput_mbit" ||
-             c == "upper_bound" || c == "throughput_upper_bound_mbit")
+             c == "upper_bound" || c == "throughput_upper_bound_mbit" || c == "guaranteed" ||
+             c == "expected_delivered_devices" || c == "expected_delivered_mbit")
       j[c] = v.empty() ? Json(nullptr) : Json::parse(v);
     else
       j[c] = v;

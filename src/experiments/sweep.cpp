@@ -191,6 +191,11 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
         row.served = evaluation.served;
         row.served_throughput_mbit = evaluation.served_throughput_bits / 1e6;
         row.total_throughput_mbit = evaluation.total_throughput_bits / 1e6;
+        if (result.plan.delivery_target > 0) {
+          row.guaranteed = result.plan.summary.guaranteed;
+          row.expected_delivered_devices = result.plan.summary.expected_delivered_devices;
+          row.expected_delivered_mbit = result.plan.summary.expected_delivered_mbit;
+        }
       } else {
         row.message += "; the plan did not pass the evaluator (not written)";
       }

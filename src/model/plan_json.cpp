@@ -1,6 +1,7 @@
 // Plan files (docs/FILES.md "uavrelay-plan/1"): reader that names the field of every problem
 // (down to one slot of one series), and a deterministic writer with one-line number series.
 #include <cmath>
+#include <optional>
 
 #include "model/json_io.hpp"
 #include "uavrelay/plan.hpp"
@@ -45,6 +46,44 @@ void read_summary(FieldReader& reader, const Json& root, PlanSummary& summary) {
   if (const auto v = reader.number_member(*object, "summary", "solve_s", false)) summary.solve_s = *v;
   if (const auto v = reader.integer_member(*object, "summary", "iterations", false))
     summary.iterations = static_cast<int>(*v);
+  // The delivery certificate's totals (plans with a delivery_target).
+  if (const auto v = reader.integer_member(*object, "summary", "guaranteed", false)) {
+    if (*v >= 0) summary.guaranteed = static_cast<int>(*v);
+    else reader.add("summary.guaranteed", "must be >= 0, got " + std::to_string(*v));
+  }
+  if (const auto v = reader.number_member(*object, "summary", "expected_delivered_devices", false))
+    summary.expected_delivered_devices = *v;
+  if (const auto v = reader.number_member(*object, "summary", "expected_delivered_mbit", false))
+    summary.expected_delivered_mbit = *v;
+}
+
+// A probability in [0, 1] (also refuses NaN, which a JSON number cannot be, but be explicit).
+std::optional<double> probability_member(FieldReader& reader, const Json& object, const std::string& path,
+                                         const char* key, bool required) {
+  const auto v = reader.number_member(object, path, key, required);
+  if (v && !(*v >= 0.0 && *v <= 1.0)) {
+    reader.add(member_path(path, key), "must be a probability in [0, 1], got " + json_io::number_text(*v));
+    return std::nullopt;
+  }
+  return v;
+}
+
+// The device's entry of the delivery certificate: all three fields or none.
+void read_device_delivery(FieldReader& reader, const Json& entry, const std::string& path, DevicePlan& device) {
+  const bool any = entry.contains("delivery_probability") || entry.contains("delivery_lower_bound") ||
+                   entry.contains("delivery_guaranteed");
+  if (!any) return;
+  const auto probability = probability_member(reader, entry, path, "delivery_probability", true);
+  const auto lower_bound = probability_member(reader, entry, path, "delivery_lower_bound", true);
+  std::optional<bool> guaranteed;
+  if (const Json* g = reader.member(entry, path, "delivery_guaranteed", true))
+    guaranteed = reader.boolean(*g, member_path(path, "delivery_guaranteed"));
+  if (!probability || !lower_bound || !guaranteed) return;
+  if (*lower_bound > *probability)
+    reader.add(member_path(path, "delivery_lower_bound"), "must be <= delivery_probability (" +
+                                                               json_io::number_text(*probability) + "), got " +
+                                                               json_io::number_text(*lower_bound));
+  device.delivery = DeviceDelivery{*probability, *lower_bound, *guaranteed};
 }
 
 Plan plan_from_document(const Json& root) {
@@ -67,6 +106,10 @@ Plan plan_from_document(const Json& root) {
       reader.add("objective", "must be \"max-served\" or \"max-throughput\", got " + Json(*objective).dump());
   }
   if (const auto method = reader.string_member(root, "", "method", true)) plan.method = *method;
+  if (const auto target = reader.number_member(root, "", "delivery_target", false)) {
+    if (*target >= 0.0 && *target < 1.0) plan.delivery_target = *target;
+    else reader.add("delivery_target", "must be in [0, 1) (0 = no certificate), got " + json_io::number_text(*target));
+  }
 
   bool trajectory_ok = false;
   const Json* trajectory = reader.member(root, "", "trajectory_m", true);
@@ -89,6 +132,7 @@ Plan plan_from_document(const Json& root) {
         if (const auto id = reader.string_member(entry, path, "id", true)) device.id = *id;
         if (const Json* served = reader.member(entry, path, "served", true))
           if (const auto claim = reader.boolean(*served, member_path(path, "served"))) device.served = *claim;
+        read_device_delivery(reader, entry, path, device);
         device.uplink_bandwidth = read_series(reader, entry, path, "uplink_bandwidth", slots, trajectory_ok);
         device.uplink_power_w = read_series(reader, entry, path, "uplink_power_w", slots, trajectory_ok);
         device.downlink_bandwidth = read_series(reader, entry, path, "downlink_bandwidth", slots, trajectory_ok);
@@ -128,6 +172,7 @@ std::string plan_to_json_text(const Plan& plan) {
   root["duplex"] = to_string(plan.duplex);
   root["objective"] = to_string(plan.objective);
   root["method"] = plan.method;
+  if (plan.delivery_target > 0) root["delivery_target"] = plan.delivery_target;
   Json trajectory = Json::array();
   for (const Vec2& q : plan.trajectory_m) trajectory.push_back(Json::array({q.x, q.y}));
   root["trajectory_m"] = std::move(trajectory);
@@ -137,6 +182,11 @@ std::string plan_to_json_text(const Plan& plan) {
     Json device = Json::object();
     device["id"] = d.id;
     device["served"] = d.served;
+    if (d.delivery) {
+      device["delivery_probability"] = d.delivery->probability;
+      device["delivery_lower_bound"] = d.delivery->lower_bound;
+      device["delivery_guaranteed"] = d.delivery->guaranteed;
+    }
     device["uplink_bandwidth"] = series_json(d.uplink_bandwidth);
     device["uplink_power_w"] = series_json(d.uplink_power_w);
     device["downlink_bandwidth"] = series_json(d.downlink_bandwidth);
@@ -151,6 +201,10 @@ std::string plan_to_json_text(const Plan& plan) {
   summary["total_throughput_mbit"] = plan.summary.total_throughput_mbit;
   summary["solve_s"] = plan.summary.solve_s;
   summary["iterations"] = plan.summary.iterations;
+  if (plan.summary.guaranteed) summary["guaranteed"] = *plan.summary.guaranteed;
+  if (plan.summary.expected_delivered_devices)
+    summary["expected_delivered_devices"] = *plan.summary.expected_delivered_devices;
+  if (plan.summary.expected_delivered_mbit) summary["expected_delivered_mbit"] = *plan.summary.expected_delivered_mbit;
   root["summary"] = std::move(summary);
 
   if (!plan.provenance_json.empty()) {

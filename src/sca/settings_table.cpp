@@ -255,6 +255,18 @@ const std::vector<Record>& settings_records() {
            "cap on Ipopt's inertia correction delta_w"),
       text("ipopt_options", &Settings::ipopt_options, "name=value,...", ipopt_options_rule,
            "extra Ipopt options (numbers as numbers, else strings); for experiments"),
+      // ---- delivery under fading (src/robust) ----
+      real("delivery_target", &Settings::delivery_target, {0, 1, false, true, "(0 = off)"},
+           "plan for devices delivered with probability >= P under fading (0 = off, the nominal plan)"),
+      flag("delivery_robust", &Settings::delivery_robust,
+           "delivery_target: the margin loop (false = the nominal plan, certificate only)"),
+      integer("delivery_trials", &Settings::delivery_trials, closed(10000, 1000000),
+              "delivery_target: fading trials of each delivery estimate"),
+      integer("delivery_seed", &Settings::delivery_seed, at_least(0), "delivery_target: seed of the fading trials"),
+      choice("delivery_loop_fading", &Settings::delivery_loop_fading, {"none", "rayleigh"},
+             "delivery_target: FD loop gain in the trials"),
+      integer("delivery_max_solves", &Settings::delivery_max_solves, closed(1, 50),
+              "delivery_target: solves of the margin loop, at most (the nominal one included)"),
   };
   return table;
 }
@@ -348,6 +360,7 @@ std::string solve_provenance_json_text(const std::string& tool, const Settings& 
     p["throughput_gap_mbit"] = result.throughput_gap_mbit;
   }
   p["settings"] = Json::parse(settings_to_json_text(settings));
+  if (!result.delivery_json.empty()) p["delivery"] = Json::parse(result.delivery_json);
   return p.dump();
 }
 

@@ -15,6 +15,7 @@
 #include "sca/link_assignment.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
+#include "uavrelay/robust.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay {
@@ -967,6 +968,9 @@ constexpr double kThroughputOptimalTolerance = 1e-5;
 
 SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
                   const Plan* start, const std::atomic<bool>* stop) {
+  // A delivery target is a layer around this nominal solve (src/robust), which it calls back.
+  if (settings.delivery_target > 0 && settings.validate().empty())
+    return solve_with_delivery_target(scenario, settings, progress, start, stop);
   if (!settings.compute_bound || !settings.validate().empty())
     return solve_to_target(scenario, settings, progress, start, stop, -1);
   require_valid(scenario);
