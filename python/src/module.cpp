@@ -28,6 +28,8 @@
 namespace py = pybind11;
 using namespace uavrelay;
 
+void bind_robust(py::module_& m);  // robust.cpp
+
 namespace {
 
 // ---- Small conversions ----
@@ -579,4 +581,5 @@ PYBIND11_MODULE(_uavrelay, m) {
         py::arg("seed") = 1, py::arg("rician_k") = py::none(), py::arg("rician_k_db") = py::none(),
         py::arg("loop_fading") = "none", py::arg("threads") = 0,
         "Monte Carlo fading simulation (`uavrelay simulate --json`), per-device arrays as numpy");
+  bind_robust(m);
 }
