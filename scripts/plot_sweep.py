@@ -49,6 +49,9 @@ Y_LABELS = {
     "served": "Served IoT devices",
     "served_throughput_mbit": "Served throughput (Mbit)",
     "total_throughput_mbit": "Total throughput (Mbit)",
+    "guaranteed": "Devices delivered with probability >= P",
+    "expected_delivered_devices": "Devices delivered (mean under fading)",
+    "expected_delivered_mbit": "Data delivered whole (Mbit, mean under fading)",
 }
 METHOD_ORDER = ["FD", "BFD1", "BFD2", "HD", "BHD1", "BHD2"]
 LINESTYLES = ["-", "--", ":", "-.", (0, (5, 1)), (0, (3, 1, 1, 1))]

@@ -373,7 +373,8 @@ void read_plot(FieldReader& r, const Json& root, Experiment& e) {
         }
       };
       one_of("kind", {"lines", "trajectory"});
-      one_of("y", {"served_percent", "served", "served_throughput_mbit", "total_throughput_mbit"});
+      one_of("y", {"served_percent", "served", "served_throughput_mbit", "total_throughput_mbit", "guaranteed",
+                   "expected_delivered_devices", "expected_delivered_mbit"});
       one_of("panels", {"none", "duplex", "method", "curve"});
       for (const char* key : {"xlabel", "ylabel"})
         if (const Json* v = r.member(*plot, "plot", key, false)) r.string(*v, member_path("plot", key));
