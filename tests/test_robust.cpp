@@ -260,6 +260,28 @@ TEST(DeliveryTarget, PlanFileRoundTripsTheCertificateAndOldPlansStillRead) {
             "devices[0].delivery_guaranteed");
 }
 
+TEST(DeliveryTarget, TimeLimitCoversTheWholeLoop) {
+  // K 40, N 100 takes several seconds per nominal solve here: with a 3 s limit the nominal
+  // solve gets 40 % of it, the certificate a simulation, and no second solve fits. The result is
+  // certified, carries its certificate, says time-limit, and holds the limit within the
+  // project's rule (10 % plus a second).
+  GeneratorRequest req;
+  req.preset = "paper-default";
+  req.seed = 1;
+  req.overrides = {{"K", "40"}, {"N", "100"}, {"start_max", "21"}, {"end_min", "36"}, {"end_max", "71"},
+                   {"rician_k_db", "0"}};
+  const Scenario s = generate_scenario(req);
+  Settings settings = robust_settings(0.9);
+  settings.duplex = Duplex::HD;
+  settings.time_limit_s = 3;
+  const SolveResult r = solve(s, settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_EQ(r.status, SolveStatus::TimeLimit) << r.message;
+  EXPECT_TRUE(evaluate(s, r.plan).valid);
+  EXPECT_GT(r.plan.delivery_target, 0);
+  EXPECT_LE(r.solve_s, 1.1 * settings.time_limit_s + 1.0);
+}
+
 TEST(DeliveryTarget, SweepRowsCarryTheGuaranteedCount) {
   ResultRow row;
   row.figure = "robust";

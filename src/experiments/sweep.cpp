@@ -461,6 +461,7 @@ class WorkerPool {
     if (row) {
       log_ << "  [" << row->run_id << " " << row->status;
       if (row->served) log_ << ", served " << *row->served << "/" << row->devices;
+      if (row->guaranteed) log_ << ", guaranteed " << *row->guaranteed;
       char t[32];
       std::snprintf(t, sizeof t, ", %.1f s]", row->wall_s);
       log_ << t;
