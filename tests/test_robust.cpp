@@ -260,6 +260,36 @@ TEST(DeliveryTarget, PlanFileRoundTripsTheCertificateAndOldPlansStillRead) {
             "devices[0].delivery_guaranteed");
 }
 
+TEST(DeliveryTarget, UniformMarginYardstickPlansEveryDeviceAlike) {
+  const Scenario scenario = small_rayleigh_scenario();
+  Settings settings = robust_settings(0.9);
+  settings.delivery_robust = false;
+  settings.delivery_uniform_margin = 0.3;
+  const SolveResult r = solve(scenario, settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_TRUE(evaluate(scenario, r.plan).valid);
+  // The plan is the one solved with every size 1.3 times larger: every device it serves gets
+  // at least 1.3 S_k planned bits both ways (the evaluator's numbers, with its 1e-6 tolerance).
+  const Evaluation ev = evaluate(scenario, r.plan);
+  int served = 0;
+  for (std::size_t k = 0; k < scenario.devices.size(); ++k) {
+    if (!ev.devices[k].served) continue;
+    ++served;
+    EXPECT_GE(ev.devices[k].uplink_bits, 1.3 * scenario.devices[k].data_bits * (1 - 1e-6)) << k;
+    EXPECT_GE(ev.devices[k].downlink_bits, 1.3 * scenario.devices[k].data_bits * (1 - 1e-6)) << k;
+  }
+  EXPECT_GE(served, 1);
+  EXPECT_NE(r.delivery_json.find("\"margins\":[0.3,0.3,0.3]"), std::string::npos) << r.delivery_json;
+  // With the margin loop the margins are the loop's: a uniform one is refused, by name.
+  settings.delivery_robust = true;
+  try {
+    (void)solve(scenario, settings);
+    ADD_FAILURE() << "accepted a uniform margin with the margin loop";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problems().front().path, "delivery_uniform_margin");
+  }
+}
+
 TEST(DeliveryTarget, TimeLimitCoversTheWholeLoop) {
   // K 40, N 100 takes several seconds per nominal solve here: with a 3 s limit the nominal
   // solve gets 40 % of it, the certificate a simulation, and no second solve fits. The result is

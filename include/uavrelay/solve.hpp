@@ -162,6 +162,9 @@ struct Settings {
   std::string delivery_loop_fading = "none";
   // Solves of the margin loop, at most, the nominal one included.
   int delivery_max_solves = 6;
+  // With delivery_robust = false: > 0 plans once for every S_k inflated by (1 + this), the
+  // uniform-margin yardstick, instead of the nominal plan; the certificate is the same.
+  double delivery_uniform_margin = 0;
 
   // Every problem found, as "field: message" (empty = valid).
   std::vector<std::string> validate() const;

@@ -204,6 +204,10 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
     throw InputError({{"delivery_trials", "devices * delivery_trials must be <= 5e7 (16 bytes each in memory), got " +
                                               std::to_string(scenario.num_devices()) + " * " +
                                               std::to_string(settings.delivery_trials)}});
+  if (settings.delivery_uniform_margin > 0 && settings.delivery_robust)
+    throw InputError({{"delivery_uniform_margin", "applies with delivery_robust = false only (the margin loop "
+                                                   "chooses its own margins), got " +
+                                                       std::to_string(settings.delivery_uniform_margin)}});
   const double target = settings.delivery_target;
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -329,11 +333,41 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
   };
 
   bool hit_time_limit = false;
-  if (!settings.delivery_robust) {
+  Candidate latest_candidate;
+  // The uniform-margin yardstick: one solve with every size inflated alike; it is the result
+  // whatever it guarantees (it is measured against the loop, not a candidate of it).
+  auto solve_inflated = [&](int solve_index, const Settings& inner) -> bool {
+    const Scenario inflated = inflated_scenario(scenario, margins);
+    SolveResult r = run_solve(inflated, inner, nullptr);
+    if (!has_certified_plan(r.status)) {
+      stop_reason = "solve " + std::to_string(solve_index) + " found no certified plan (" + to_string(r.status) + ")";
+      return false;
+    }
+    const Plan inflated_plan = r.plan;
+    r.plan = plan_for_real_scenario(scenario, std::move(r.plan));
+    r.evaluation = evaluate(scenario, r.plan);
+    if (!r.evaluation.valid) {  // cannot happen (docs/ALGORITHM.md); never return such a plan
+      stop_reason = "solve " + std::to_string(solve_index) + ": its plan does not pass the evaluator on the real scenario";
+      return false;
+    }
+    set_summary(r.plan, r.evaluation);
+    latest_candidate = make_candidate(solve_index, margins, std::move(r), inflated_plan);
+    return true;
+  };
+  if (!settings.delivery_robust && settings.delivery_uniform_margin > 0) {
+    Settings inner = settings;
+    if (limit > 0) inner.time_limit_s = std::max(0.5, limit - elapsed() - 1.0);
+    margins.assign(num_devices, settings.delivery_uniform_margin);
+    if (solve_inflated(2, inner)) {
+      best = latest_candidate;
+      stop_reason = "delivery_robust = false: one plan for the uniform margin, certified";
+    } else {
+      stop_reason += "; kept the nominal plan";
+    }
+  } else if (!settings.delivery_robust) {
     stop_reason = "delivery_robust = false: the nominal plan, certified";
   } else {
     std::vector<double> next = raise_margins(best, true);
-    Candidate latest;
     for (int solve_index = 2;; ++solve_index) {
       if (next == margins) {
         stop_reason = "every device served reaches the aim (no margin changed)";
@@ -361,28 +395,14 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
         inner.time_limit_s = left;
       }
       margins = next;
-      const Scenario inflated = inflated_scenario(scenario, margins);
-      SolveResult r = run_solve(inflated, inner, nullptr);
-      if (!has_certified_plan(r.status)) {
-        stop_reason = "solve " + std::to_string(solve_index) + " found no certified plan (" + to_string(r.status) + ")";
-        break;
-      }
-      const Plan inflated_plan = r.plan;
-      r.plan = plan_for_real_scenario(scenario, std::move(r.plan));
-      r.evaluation = evaluate(scenario, r.plan);
-      if (!r.evaluation.valid) {  // cannot happen (docs/ALGORITHM.md); never return such a plan
-        stop_reason = "solve " + std::to_string(solve_index) + ": its plan does not pass the evaluator on the real scenario";
-        break;
-      }
-      set_summary(r.plan, r.evaluation);
-      latest = make_candidate(solve_index, margins, std::move(r), inflated_plan);
-      if (better(latest, best)) best = latest;
-      next = raise_margins(latest, false);
+      if (!solve_inflated(solve_index, inner)) break;
+      if (better(latest_candidate, best)) best = latest_candidate;
+      next = raise_margins(latest_candidate, false);
     }
   }
 
   // ---- max-throughput: the most data, at the chosen plan's served set for its sizes ----
-  if (settings.objective == Objective::MaxThroughput && best.solve > 1 && !stopped() &&
+  if (settings.delivery_robust && settings.objective == Objective::MaxThroughput && best.solve > 1 && !stopped() &&
       !(limit > 0 && limit - elapsed() < 1.5)) {
     Settings inner = settings;
     inner.objective = Objective::MaxThroughput;

@@ -267,6 +267,8 @@ const std::vector<Record>& settings_records() {
              "delivery_target: FD loop gain in the trials"),
       integer("delivery_max_solves", &Settings::delivery_max_solves, closed(1, 50),
               "delivery_target: solves of the margin loop, at most (the nominal one included)"),
+      real("delivery_uniform_margin", &Settings::delivery_uniform_margin, closed(0, 9),
+           "delivery_target with delivery_robust = false: plan for every S_k (1 + this) (0 = the nominal plan)"),
   };
   return table;
 }
