@@ -30,6 +30,8 @@
 namespace py = pybind11;
 using namespace uavrelay;
 
+void bind_robust(py::module_& m);  // robust.cpp
+
 namespace {
 
 // ---- Small conversions ----
@@ -591,5 +593,6 @@ PYBIND11_MODULE(_uavrelay, m) {
         "Monte Carlo fading simulation (`uavrelay simulate --json`), per-device arrays as numpy");
 
   bind_view(m);
+  bind_robust(m);
   python::bind_guards(m);
 }
