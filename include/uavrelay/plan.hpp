@@ -28,7 +28,7 @@ struct Windows {
 
 // Uplink {s_k..e_k}; downlink FD {e_k+1..N}, HD {e_max+1..N} (docs/MODEL.md "Windows").
 Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex);
-// Last uplink slot over all devices, e_max.
+// Last uplink slot over all devices, e_max (Scenario::hd_last_uplink_slot when set).
 int last_uplink_slot(const Scenario& scenario);
 
 struct DevicePlan {

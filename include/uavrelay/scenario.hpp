@@ -46,6 +46,12 @@ struct Scenario {
   // device gets at least this planning rate in every slot of its uplink window (the UAV must
   // decode it throughout). 0 = no threshold. File: channel.rate_threshold_mbps (optional).
   double rate_threshold_bps = 0;
+  // HD only: the last uplink slot e_max after which the UAV relays, when it is not the last
+  // end_slot of `devices`; 0 = that last end_slot (always so in files). A fleet's UAV relays
+  // only after e_max over every device of the fleet (docs/MODEL.md "Fleets"), so the
+  // single-UAV scenario of one UAV's share of the devices carries the fleet's e_max here.
+  // Must be 0 or in [last end_slot, slots]. Not written to files.
+  int hd_last_uplink_slot = 0;
   std::vector<Device> devices;
   // Fields a file may carry that are not part of the model (e.g. "generator" provenance);
   // kept verbatim (as JSON text) so that a scenario written back loses nothing.

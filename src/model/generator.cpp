@@ -110,6 +110,16 @@ const std::vector<Preset>& presets() {
          p.end_min = 45, p.end_max = 55;
          // B is the x-axis: the default 20 MHz here.
        }},
+      // Fleets (docs/MODEL.md "Fleets"): an area one UAV cannot cover in time. The UAVs
+      // themselves (M, spread, band shares) are added by generate_fleet_scenario.
+      {"fleet",
+       [](GeneratorParams& p) {
+         p.area_m = 1000;
+         p.devices = 60;
+         p.slots = 120;
+         p.start_min = 2, p.start_max = 25;
+         p.end_min = 45, p.end_max = 85;
+       }},
   };
   return table;
 }

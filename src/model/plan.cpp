@@ -69,7 +69,9 @@ void check_series(const std::string& path, const std::vector<double>& values, in
 int last_uplink_slot(const Scenario& scenario) {
   int last = 0;
   for (const auto& device : scenario.devices) last = std::max(last, device.end_slot);
-  return last;
+  // A fleet UAV's share of the devices relays after the whole fleet's e_max (validate()
+  // keeps the override at or after the share's own last end_slot).
+  return std::max(last, scenario.hd_last_uplink_slot);
 }
 
 Windows device_windows(const Scenario& scenario, int device_index, Duplex duplex) {

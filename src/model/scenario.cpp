@@ -1,6 +1,7 @@
 // validate(): every rule a scenario must meet (docs/MODEL.md, docs/FILES.md), checked on the struct so
 // that files, the generator and code-built scenarios all pass the same gate. Problems name the
 // field as the file spells it and state values in the file's units (Mbit, dBm).
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -134,6 +135,14 @@ std::vector<InputProblem> validate(const Scenario& s) {
     else if (start_ok_k && d.end_slot < d.start_slot)
       check.add(path + ".end_slot", "must be >= start_slot (" + std::to_string(d.start_slot) + "), got " +
                                         std::to_string(d.end_slot));
+  }
+  if (s.hd_last_uplink_slot != 0) {
+    int last_end = 0;
+    for (const Device& d : s.devices) last_end = std::max(last_end, d.end_slot);
+    if (s.hd_last_uplink_slot < last_end || s.hd_last_uplink_slot > s.slots)
+      check.add("hd_last_uplink_slot", "must be 0 or in [" + std::to_string(last_end) + ", " +
+                                           std::to_string(s.slots) + "] (last end_slot, slots), got " +
+                                           std::to_string(s.hd_last_uplink_slot));
   }
   return check.problems;
 }
