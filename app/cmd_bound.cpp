@@ -8,7 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cmd_fleet.hpp"
 #include "commands.hpp"
+#include "uavrelay/fleet.hpp"
 #include "uavrelay/bound.hpp"
 
 namespace uavrelay::cli {
@@ -24,10 +26,11 @@ struct BoundOptions {
 
 int run_bound(const BoundOptions& o) {
   if (!std::ifstream(o.scenario_path)) throw InputError({{o.scenario_path, "cannot open the file for reading"}});
-  const Scenario scenario = read_scenario(o.scenario_path);
-  const Duplex duplex = duplex_from_string(o.duplex);
   if (!(o.time_limit_s > 0) || !std::isfinite(o.time_limit_s))
     throw InputError({{"--time-limit", "must be > 0 seconds, got " + std::to_string(o.time_limit_s)}});
+  if (is_fleet_scenario_file(o.scenario_path)) return run_fleet_bound(o.scenario_path, o.duplex, o.time_limit_s, o.json);
+  const Scenario scenario = read_scenario(o.scenario_path);
+  const Duplex duplex = duplex_from_string(o.duplex);
   BoundSettings settings;
   settings.time_limit_s = o.time_limit_s;
   const BoundResult r = bound(scenario, duplex, settings);

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "cmd_fleet.hpp"
 #include "commands.hpp"
+#include "uavrelay/fleet.hpp"
 #include "uavrelay/scenario.hpp"
 
 namespace uavrelay::cli {
@@ -41,6 +43,9 @@ void print_list(std::ostream& out) {
   for (const auto& [key, meaning] : generator_keys()) width = std::max(width, key.size());
   for (const auto& [key, meaning] : generator_keys())
     out << "  " << key << std::string(width - key.size() + 2, ' ') << meaning << "\n";
+  out << "  M" << std::string(width > 1 ? width - 1 + 2 : 2, ' ') << "number of UAVs: writes a fleet scenario (\"uavs\"; preset fleet: 3)\n";
+  out << "  uav_spacing_m  distance between consecutive UAV starts and ends of a fleet (m, default 20)\n";
+  out << "  uav_altitude_step_m  altitude of fleet UAV m above the first: m times this (m, default 10)\n";
 }
 
 int run_generate(const GenerateOptions& options) {
@@ -61,6 +66,7 @@ int run_generate(const GenerateOptions& options) {
     request.overrides.emplace_back(setting.substr(0, equals), setting.substr(equals + 1));
   }
   if (!problems.empty()) throw InputError(std::move(problems));
+  if (is_fleet_request(request)) return run_fleet_generate(request, options.output);
 
   const Scenario scenario = generate_scenario(request);
   if (options.output.empty() || options.output == "-")

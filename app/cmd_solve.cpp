@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cmd_fleet.hpp"
 #include "commands.hpp"
+#include "uavrelay/fleet.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay::cli {
@@ -59,6 +61,9 @@ int run_solve(const SolveOptions& o) {
     return kExitOk;
   }
   if (o.scenario_path.empty()) throw InputError({{"scenario", std::string("required: the scenario file to plan for")}});
+  if (is_fleet_scenario_file(o.scenario_path))
+    return run_fleet_solve({o.scenario_path, o.duplex, o.objective, o.method, o.min_served, o.allow_fewer, o.start_path,
+                            o.output_path, o.log_path, o.time_limit_s, o.sets, o.quiet});
   const Scenario scenario = read_scenario(o.scenario_path);
   Settings settings;
   settings.duplex = duplex_from_string(o.duplex);
@@ -128,7 +133,7 @@ void register_solve(CLI::App& app, int& exit_code) {
   sub->add_option("scenario", opts->scenario_path, "scenario JSON file (required unless --list-settings)");
   sub->add_option("--duplex", opts->duplex, "fd or hd (default fd)");
   sub->add_option("--objective", opts->objective, "max-served (default) or max-throughput");
-  sub->add_option("--method", opts->method, "sca (default), fixed-trajectory (BFD1/BHD1), fixed-resources (BFD2/BHD2)");
+  sub->add_option("--method", opts->method, "sca (default), fixed-trajectory (BFD1/BHD1), fixed-resources (BFD2/BHD2); fleets: partitioned");
   sub->add_option("--min-served", opts->min_served, "max-throughput: serve at least this many (default: the max-served count)");
   sub->add_flag("--allow-fewer", opts->allow_fewer, "max-throughput: plan for the best count found when --min-served cannot be met");
   sub->add_option("--start", opts->start_path, "max-throughput: start from this certified plan instead of solving max-served");

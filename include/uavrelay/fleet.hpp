@@ -218,11 +218,12 @@ std::string fleet_provenance_json_text(const std::string& tool, FleetMethod meth
 
 // ---- Generator ----
 
-// generate_scenario for fleets: the keys of generate_scenario plus "M" (number of UAVs) and
-// "uav_spacing_m" (distance between consecutive starts and ends, default 20 m). Preset
-// "fleet": area 1,000 m, K 60, N 120, M 3. UAV m (0-based) starts at q_I + (0, m s) and ends
-// at q_F + (m s, 0), s the spacing, with the band split equally and the preset's other UAV
-// values. Throws InputError naming "set.M" etc.
+// generate_scenario for fleets: the keys of generate_scenario plus "M" (number of UAVs),
+// "uav_spacing_m" (distance between consecutive starts and ends, default 20 m) and
+// "uav_altitude_step_m" (default 10 m). Preset "fleet": area 1,000 m, K 60, N 120, M 3. UAV m
+// (0-based) starts at q_I + (0, m s) and ends at q_F + (m s, 0), s the spacing, flies at
+// H + m * step, with the band split equally and the preset's other UAV values. Throws
+// InputError naming "set.M" etc.
 FleetScenario generate_fleet_scenario(const GeneratorRequest& request);
 // True when a request asks for a fleet (preset "fleet" or an "M" key).
 bool is_fleet_request(const GeneratorRequest& request);

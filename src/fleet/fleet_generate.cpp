@@ -11,9 +11,14 @@ namespace uavrelay {
 namespace {
 
 constexpr double kDefaultUavSpacingM = 20.0;
+// Altitude layers: UAV m flies m * this above the preset's altitude, so that two UAVs are
+// never closer than the default min_separation_m whatever their ground tracks.
+constexpr double kDefaultAltitudeStepM = 10.0;
 constexpr int kFleetPresetUavs = 3;
 
-bool is_fleet_key(const std::string& key) { return key == "M" || key == "uav_spacing_m"; }
+bool is_fleet_key(const std::string& key) {
+  return key == "M" || key == "uav_spacing_m" || key == "uav_altitude_step_m";
+}
 
 }  // namespace
 
@@ -27,6 +32,7 @@ bool is_fleet_request(const GeneratorRequest& request) {
 FleetScenario generate_fleet_scenario(const GeneratorRequest& request) {
   int num_uavs = request.preset == "fleet" ? kFleetPresetUavs : 1;
   double spacing_m = kDefaultUavSpacingM;
+  double altitude_step_m = kDefaultAltitudeStepM;
   GeneratorRequest single = request;
   single.overrides.clear();
   std::vector<InputProblem> problems;
@@ -46,9 +52,9 @@ FleetScenario generate_fleet_scenario(const GeneratorRequest& request) {
     } else {
       const auto real = detail::parse_real(value);
       if (!real || !(*real >= 0))
-        problems.push_back({"set.uav_spacing_m", "expected a finite number >= 0 (m), got \"" + value + "\""});
+        problems.push_back({"set." + key, "expected a finite number >= 0 (m), got \"" + value + "\""});
       else
-        spacing_m = *real;
+        (key == "uav_spacing_m" ? spacing_m : altitude_step_m) = *real;
     }
   }
   // The single generator names its own problems (set.K, preset ...); both lists together.
@@ -66,7 +72,7 @@ FleetScenario generate_fleet_scenario(const GeneratorRequest& request) {
   for (int m = 0; m < num_uavs; ++m) {
     FleetUav uav;
     uav.id = "u" + std::to_string(m + 1);
-    uav.altitude_m = base.altitude_m;
+    uav.altitude_m = base.altitude_m + m * altitude_step_m;
     uav.max_speed_mps = base.max_speed_mps;
     uav.start_m = {base.start_m.x, base.start_m.y + m * spacing_m};
     uav.end_m = {base.end_m.x + m * spacing_m, base.end_m.y};

@@ -81,7 +81,6 @@ Scenario uav_subscenario(const FleetScenario& fleet, int m, const std::vector<in
   if (uav.bandwidth_hz != fleet.common.bandwidth_hz)
     s.noise_w = fleet.common.noise_w * (uav.bandwidth_hz / fleet.common.bandwidth_hz);
   s.bandwidth_hz = uav.bandwidth_hz;
-  s.extra_json.clear();
   s.devices.clear();
   s.devices.reserve(device_indices.size());
   for (int k : device_indices) s.devices.push_back(fleet.common.devices.at(static_cast<std::size_t>(k)));

@@ -1,0 +1,34 @@
+// The fleet side of solve, evaluate, bound and generate (docs/MODEL.md "Fleets"): each of those
+// commands hands a fleet file (one with "uavs") to these functions, which keep the fleet
+// logic out of the single-UAV commands.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "uavrelay/scenario.hpp"
+
+namespace uavrelay::cli {
+
+struct FleetSolveArgs {
+  std::string scenario_path;
+  std::string duplex = "fd";
+  std::string objective = "max-served";
+  std::string method = "partitioned";
+  int min_served = -1;
+  bool allow_fewer = false;
+  std::string start_path;
+  std::string output_path;
+  std::string log_path;
+  double time_limit_s = 0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+int run_fleet_solve(const FleetSolveArgs& args);
+int run_fleet_evaluate(const std::string& scenario_path, const std::string& plan_path, bool json);
+int run_fleet_bound(const std::string& scenario_path, const std::string& duplex, double time_limit_s, bool json);
+// Writes the fleet scenario of `request` to `output` ("" or "-": stdout).
+int run_fleet_generate(const GeneratorRequest& request, const std::string& output);
+
+}  // namespace uavrelay::cli
