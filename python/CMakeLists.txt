@@ -2,7 +2,7 @@
 # the compiled extension _uavrelay, so `PYTHONPATH=build/python python3 -c 'import uavrelay'`.
 set(UAVRELAY_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/uavrelay)
 
-pybind11_add_module(uavrelay_python MODULE src/module.cpp)
+pybind11_add_module(uavrelay_python MODULE src/module.cpp src/fleet.cpp)
 set_target_properties(uavrelay_python PROPERTIES
   OUTPUT_NAME _uavrelay
   LIBRARY_OUTPUT_DIRECTORY ${UAVRELAY_PYTHON_PACKAGE_DIR})

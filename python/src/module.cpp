@@ -389,6 +389,8 @@ void translate_input_error(std::exception_ptr p) {
 
 }  // namespace
 
+void bind_fleet(py::module_& m);  // python/src/fleet.cpp
+
 PYBIND11_MODULE(_uavrelay, m) {
   m.doc() = "uavrelay: UAV relay mission planning for emergency IoT networks (docs/PYTHON.md)";
   m.attr("__version__") = UAVRELAY_VERSION;
@@ -579,4 +581,5 @@ PYBIND11_MODULE(_uavrelay, m) {
         py::arg("seed") = 1, py::arg("rician_k") = py::none(), py::arg("rician_k_db") = py::none(),
         py::arg("loop_fading") = "none", py::arg("threads") = 0,
         "Monte Carlo fading simulation (`uavrelay simulate --json`), per-device arrays as numpy");
+  bind_fleet(m);
 }
