@@ -183,6 +183,17 @@ TEST(FleetSolve, RefusesTheJointMethodNameAndASingleMethodSetting) {
   Settings settings;
   settings.method = Method::FixedTrajectory;
   EXPECT_THROW(solve_fleet(fleet, FleetMethod::Partitioned, settings), InputError);
+  // min_served would be asked of every UAV: refused for M > 1, naming the field.
+  Settings throughput;
+  throughput.objective = Objective::MaxThroughput;
+  throughput.min_served = 3;
+  try {
+    solve_fleet(fleet, FleetMethod::Partitioned, throughput);
+    ADD_FAILURE() << "accepted min_served on a fleet";
+  } catch (const InputError& error) {
+    ASSERT_FALSE(error.problems().empty());
+    EXPECT_EQ(error.problems()[0].path, "min_served");
+  }
 }
 
 }  // namespace

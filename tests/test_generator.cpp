@@ -68,6 +68,8 @@ const std::vector<PresetExpectation>& expectations() {
       {"fig9", 20, 70, 500, 10, 70, 2, 15, 40, 50, 18, 10, 20e6, 1000},
       {"fig10", 20, 70, 500, 20, 70, 2, 20, 30, 45, 18, 10, 10e6, 1000},
       {"fig11", 20, 70, 700, 10, 70, 2, 20, 45, 55, 18, 10, 20e6, 1000},
+      // The common data of the fleet preset (its UAVs: generate_fleet_scenario, test_fleet).
+      {"fleet", 60, 120, 1000, 10, 70, 2, 25, 45, 85, 18, 10, 20e6, 1000},
   };
   return table;
 }
