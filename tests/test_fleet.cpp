@@ -178,6 +178,22 @@ TEST(FleetModel, SubscenarioHasTheUavsBandNoiseAndTheFleetsLastUplinkSlot) {
   EXPECT_EQ(uav_subscenario(fleet, 1, all_devices(fleet)).hd_last_uplink_slot, 0);
 }
 
+TEST(FleetModel, LastUplinkSlotOverrideIsValidatedAndMovesOnlyHdWindows) {
+  Scenario s = unit_rate_scenario(6);
+  s.devices = {unit_device("d1", 2.0, 1, 2)};
+  s.hd_last_uplink_slot = 4;
+  EXPECT_TRUE(validate(s).empty());
+  EXPECT_EQ(last_uplink_slot(s), 4);
+  EXPECT_EQ(device_windows(s, 0, Duplex::HD).downlink_first, 5);
+  EXPECT_EQ(device_windows(s, 0, Duplex::FD).downlink_first, 3);
+  for (int bad : {1, 7}) {  // before the devices' own last end_slot 2, or after N = 6
+    s.hd_last_uplink_slot = bad;
+    const auto problems = validate(s);
+    ASSERT_EQ(problems.size(), 1u) << bad;
+    EXPECT_EQ(problems[0].path, "hd_last_uplink_slot");
+  }
+}
+
 // ---- The evaluator: one hand-built plan per check ----
 
 TEST(FleetEvaluator, AnEmptyPlanIsValid) {

@@ -358,6 +358,10 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
     result.throughput_gap_mbit = result.throughput_upper_bound_mbit - result.evaluation.total_throughput_bits / 1e6;
   if (stop && stop->load()) status = worse_status(status, SolveStatus::Interrupted);
   if (settings.objective == Objective::MaxServed && result.gap == 0) status = SolveStatus::Optimal;
+  // As solve(): max-throughput within 1e-5 (relative) of the throughput bound is optimal.
+  if (settings.objective == Objective::MaxThroughput && result.throughput_upper_bound_mbit > 0 &&
+      result.throughput_gap_mbit <= 1e-5 * result.throughput_upper_bound_mbit)
+    status = SolveStatus::Optimal;
   result.status = status;
   result.message = std::string(to_string(method)) + ": " + std::to_string(result.evaluation.served) + " of " +
                    std::to_string(fleet.num_devices()) + " served by " + std::to_string(num_uavs) + " UAVs";
