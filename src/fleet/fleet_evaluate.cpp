@@ -72,7 +72,7 @@ FleetEvaluation evaluate(const FleetScenario& fleet, const FleetPlan& plan, cons
     for (const Violation& violation : e.violations) result.violations.push_back(tagged(violation, fleet.uavs[m].id));
   }
 
-  // Unassociated devices: no UAV collects or relays their data (FLEET.md "Association").
+  // Unassociated devices: no UAV collects or relays their data (docs/MODEL.md "Fleets").
   for (std::size_t k = 0; k < plan.devices.size(); ++k) {
     if (plan.association[k] >= 0) continue;
     const std::string& id = fleet.common.devices[k].id;

@@ -84,7 +84,7 @@ Scenario uav_subscenario(const FleetScenario& fleet, int m, const std::vector<in
   s.devices.clear();
   s.devices.reserve(device_indices.size());
   for (int k : device_indices) s.devices.push_back(fleet.common.devices.at(static_cast<std::size_t>(k)));
-  // HD: every UAV relays after e_max over all the fleet's devices (FLEET.md "Windows").
+  // HD: every UAV relays after e_max over all the fleet's devices (docs/MODEL.md "Fleets").
   const int fleet_last_uplink = last_uplink_slot(fleet.common);
   int share_last_uplink = 0;
   for (const Device& d : s.devices) share_last_uplink = std::max(share_last_uplink, d.end_slot);
