@@ -140,6 +140,16 @@ TEST(FleetFiles, BadFleetFilesNameTheField) {
                  j["uavs"][1]["end_m"] = {5, 0};
                }),
                "uavs[1].start_m", "min_separation_m");
+  // Hostile shapes: too many UAVs (refused before any is read), a UAV that is not an object,
+  // "uavs" that is not an array, a NaN-like null.
+  expect_error(edited([](auto& j) {
+                 auto one = j["uavs"][0];
+                 for (int m = 0; m < 101; ++m) j["uavs"].push_back(one);
+               }),
+               "uavs", "at most 100");
+  expect_error(edited([](auto& j) { j["uavs"][0] = 5; }), "uavs[0]", "expected an object");
+  expect_error(edited([](auto& j) { j["uavs"] = "u1"; }), "uavs", "expected an array");
+  expect_error(edited([](auto& j) { j["uavs"][1]["altitude_m"] = nullptr; }), "uavs[1].altitude_m", "number");
   // A bad common field is still named as in a single-UAV file.
   expect_error(edited([](auto& j) { j["devices"][2]["data_mbit"] = -1; }), "devices[2].data_mbit", "> 0");
 }
