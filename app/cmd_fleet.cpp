@@ -158,6 +158,22 @@ int run_fleet_bound(const std::string& scenario_path, const std::string& duplex_
   return kExitOk;
 }
 
+int run_fleet_simulate(const std::string& scenario_path, const std::string& plan_path, const SimulationOptions& options,
+                       bool allow_invalid, bool json) {
+  const FleetScenario fleet = read_fleet_scenario(scenario_path);
+  const FleetPlan plan = read_fleet_plan(plan_path);
+  const FleetEvaluation evaluation = evaluate(fleet, plan);
+  if (!evaluation.valid && !allow_invalid) {
+    std::cerr << fleet_evaluation_report(fleet, evaluation);
+    std::cerr << "error: " << plan_path
+              << ": the plan does not pass the evaluator (reasons above); not simulated (--allow-invalid to simulate it anyway)\n";
+    return kExitInvalidPlan;
+  }
+  const SimulationResult result = simulate(fleet, plan, options);
+  std::cout << (json ? simulation_to_json_text(result) : simulation_report(result));
+  return kExitOk;
+}
+
 int run_fleet_generate(const GeneratorRequest& request, const std::string& output) {
   const FleetScenario fleet = generate_fleet_scenario(request);
   if (output.empty() || output == "-")

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "uavrelay/scenario.hpp"
+#include "uavrelay/simulate.hpp"
 
 namespace uavrelay::cli {
 
@@ -28,6 +29,8 @@ struct FleetSolveArgs {
 int run_fleet_solve(const FleetSolveArgs& args);
 int run_fleet_evaluate(const std::string& scenario_path, const std::string& plan_path, bool json);
 int run_fleet_bound(const std::string& scenario_path, const std::string& duplex, double time_limit_s, bool json);
+int run_fleet_simulate(const std::string& scenario_path, const std::string& plan_path, const SimulationOptions& options,
+                       bool allow_invalid, bool json);
 // Writes the fleet scenario of `request` to `output` ("" or "-": stdout).
 int run_fleet_generate(const GeneratorRequest& request, const std::string& output);
 

@@ -10,7 +10,9 @@
 #include <iostream>
 #include <memory>
 
+#include "cmd_fleet.hpp"
 #include "commands.hpp"
+#include "uavrelay/fleet.hpp"
 #include "uavrelay/evaluate.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
@@ -92,6 +94,8 @@ int run_simulate(const SimulateSettings& settings) {
   const SimulationOptions options = options_from(settings);
   require_readable(settings.scenario_path);
   require_readable(settings.plan_path);
+  if (is_fleet_scenario_file(settings.scenario_path) || is_fleet_plan_file(settings.plan_path))
+    return run_fleet_simulate(settings.scenario_path, settings.plan_path, options, settings.allow_invalid, settings.json);
   const Scenario scenario = read_scenario(settings.scenario_path);
   const Plan plan = read_plan(settings.plan_path);
   check_plan_shape(scenario, plan);

@@ -198,3 +198,48 @@ TEST(FleetSolve, RefusesTheJointMethodNameAndASingleMethodSetting) {
 
 }  // namespace
 }  // namespace uavrelay
+
+namespace uavrelay {
+namespace {
+
+TEST(FleetSimulate, OneUavIsSimulateAndUavsCombineIndependently) {
+  const FleetScenario fleet = generate_fleet_scenario(small_fleet_request(6, 2));
+  const FleetSolveResult r = solve_fleet(fleet, FleetMethod::Partitioned, quick_settings(Duplex::FD));
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  SimulationOptions options;
+  options.trials = 200;
+  options.seed = 9;
+  std::vector<SimulationResult> per_uav;
+  const SimulationResult total = simulate(fleet, r.plan, options, &per_uav);
+  ASSERT_EQ(per_uav.size(), 2u);
+  EXPECT_EQ(total.planned_served, r.evaluation.served);
+  EXPECT_NEAR(total.mean_served, per_uav[0].mean_served + per_uav[1].mean_served, 1e-12);
+  ASSERT_EQ(total.served_distribution.size(), 9u);  // 0..K
+  double mass = 0, mean = 0;
+  for (std::size_t n = 0; n < total.served_distribution.size(); ++n) {
+    mass += total.served_distribution[n];
+    mean += n * total.served_distribution[n];
+  }
+  EXPECT_NEAR(mass, 1.0, 1e-12);
+  EXPECT_NEAR(mean, total.mean_served, 1e-9);  // the convolution keeps the mean
+  // UAV 1 draws from seed + 1: its part alone, simulated with that seed, gives its numbers.
+  const std::vector<int> mine = devices_of_uav(r.plan, 1);
+  SimulationOptions second = options;
+  second.seed = 10;
+  const SimulationResult alone = simulate(uav_subscenario(fleet, 1, mine), uav_subplan(r.plan, 1, mine), second);
+  EXPECT_EQ(alone.mean_served, per_uav[1].mean_served);
+
+  // One UAV: exactly simulate() of the single scenario.
+  GeneratorRequest request;
+  request.overrides = {{"K", "4"}, {"N", "40"}, {"end_min", "20"}, {"end_max", "30"}};
+  const Scenario single = generate_scenario(request);
+  const SolveResult s = solve(single, quick_settings(Duplex::FD));
+  ASSERT_TRUE(has_certified_plan(s.status)) << s.message;
+  const FleetScenario one = fleet_from_scenario(single);
+  const SimulationResult a = simulate(single, s.plan, options);
+  const SimulationResult b = simulate(one, fleet_plan_from_plan(one, s.plan), options);
+  EXPECT_EQ(simulation_to_json_text(a), simulation_to_json_text(b));
+}
+
+}  // namespace
+}  // namespace uavrelay

@@ -13,6 +13,7 @@
 #include "uavrelay/evaluate.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
+#include "uavrelay/simulate.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay {
@@ -216,6 +217,17 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
                              const ProgressCallback& progress = {}, const std::atomic<bool>* stop = nullptr);
 std::string fleet_provenance_json_text(const std::string& tool, FleetMethod method, const Settings& settings,
                                        const FleetSolveResult& result);
+
+// ---- Fading simulation (docs/SIMULATE.md "Fleets") ----
+
+// simulate() of each UAV's part on its subscenario (UAV m, 0-based, draws from seed + m, so
+// the UAVs fade independently and M = 1 is simulate() exactly), combined: devices in scenario
+// order (an unassociated device never delivers), planned and mean served counts summed, the
+// served distribution the convolution of the UAVs' (the law of a sum of independent counts),
+// and the cache-overflow probability 1 - prod_m (1 - p_m) (some UAV overflows). `per_uav`
+// (optional) receives each UAV's own result (empty for a UAV without devices).
+SimulationResult simulate(const FleetScenario& fleet, const FleetPlan& plan, const SimulationOptions& options = {},
+                          std::vector<SimulationResult>* per_uav = nullptr);
 
 // ---- Generator ----
 
