@@ -239,6 +239,14 @@ void bind_fleet(py::module_& m) {
     return d;
   }, py::arg("scenario"), py::arg("duplex") = "fd", py::arg("time_limit") = 30.0, "The fleet bound (`uavrelay bound`)");
 
+  m.def("simulate_fleet", [](const FleetScenario& f, const FleetPlan& p, int trials, std::uint64_t seed) {
+    SimulationOptions options;
+    options.trials = trials;
+    options.seed = seed;
+    return json_loads(simulation_to_json_text(simulate(f, p, options)));
+  }, py::arg("scenario"), py::arg("plan"), py::kw_only(), py::arg("trials") = 10000, py::arg("seed") = 1,
+     "Fading simulation of a fleet plan (`uavrelay simulate --json` on fleet files), as a dict");
+
   py::class_<FleetSolveResult>(m, "FleetSolveResult", "The outcome of solve_fleet()")
       .def_property_readonly("status", [](const FleetSolveResult& r) { return to_string(r.status); })
       .def_readonly("message", &FleetSolveResult::message)

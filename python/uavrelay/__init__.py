@@ -39,6 +39,7 @@ from ._uavrelay import (  # noqa: F401  (the public API)
     read_scenario,
     setting_keys,
     simulate,
+    simulate_fleet,
     solve,
     solve_fleet,
 )
@@ -72,6 +73,7 @@ __all__ = [
     "read_scenario",
     "setting_keys",
     "simulate",
+    "simulate_fleet",
     "solve",
     "solve_fleet",
 ]

@@ -105,3 +105,9 @@ def test_bad_input_names_the_field(fleet):
 def test_fleet_bound_sums_the_uavs(fleet):
     bound = uavrelay.fleet_bound(fleet, "fd")
     assert bound["upper_bound"] == min(8, sum(bound["per_uav"]))
+
+
+def test_simulate_fleet_counts_every_uav(fleet, solved):
+    result = uavrelay.simulate_fleet(fleet, solved.plan, trials=100, seed=3)
+    assert result["planned_served"] == solved.served
+    assert len(result["devices"]) == fleet.num_devices
