@@ -22,7 +22,7 @@ namespace {
 
 const char* const kMadeByFunctions =
     "is made by uavrelay's functions (read_scenario, Scenario.from_json, generate; read_plan, Plan.from_json, "
-    "equal_share_plan; solve; Scenario.devices), not directly: an object made by __new__ would have no value";
+    "equal_share_plan; solve; Scenario.devices; and their fleet_ counterparts), not directly: an object made by __new__ would have no value";
 
 // The C slot: also stops object.__new__(cls) and pybind11_object.__new__(cls), which check
 // that the class's own tp_new is the one they would call.
@@ -148,7 +148,12 @@ def _plan_from_pickle(text):
   refuse_pickling(m, "SolveResult", "pickle its .plan (a Plan) and the numbers you need instead");
   refuse_pickling(m, "Devices", "pickle the Scenario instead");
 
-  for (const char* name : {"Scenario", "Plan", "SolveResult", "Devices"}) refuse_construction(m.attr(name));
+  refuse_pickling(m, "FleetScenario", "pickle its to_json() text instead (fleet_scenario_from_json reads it)");
+  refuse_pickling(m, "FleetPlan", "pickle its to_json() text instead (fleet_plan_from_json reads it)");
+  refuse_pickling(m, "FleetSolveResult", "pickle its .plan.to_json() text and the numbers you need instead");
+
+  for (const char* name : {"Scenario", "Plan", "SolveResult", "Devices", "FleetScenario", "FleetPlan", "FleetSolveResult"})
+    refuse_construction(m.attr(name));
   guard_pybind11_base();
 }
 

@@ -400,6 +400,7 @@ void translate_input_error(std::exception_ptr p) {
 }  // namespace
 
 void bind_view(py::module_& m);  // view.cpp
+void bind_fleet(py::module_& m);  // python/src/fleet.cpp
 
 PYBIND11_MODULE(_uavrelay, m) {
   m.doc() = "uavrelay: UAV relay mission planning for emergency IoT networks (docs/PYTHON.md)";
@@ -594,5 +595,6 @@ PYBIND11_MODULE(_uavrelay, m) {
 
   bind_view(m);
   bind_robust(m);
+  bind_fleet(m);
   python::bind_guards(m);
 }

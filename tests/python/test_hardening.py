@@ -16,7 +16,7 @@ import pytest
 import uavrelay
 from conftest import TINY
 
-CLASSES = ("Scenario", "Plan", "SolveResult", "Devices")
+CLASSES = ("Scenario", "Plan", "SolveResult", "Devices", "FleetScenario", "FleetPlan", "FleetSolveResult")
 
 
 def run_python(code, timeout=120):
@@ -197,3 +197,21 @@ def test_ipopt_options_that_would_abort_the_interpreter_are_input_errors():
     expect_ok(completed, "InputError ipopt_options.linear_solver", "InputError ipopt_options.output_file",
               "InputError ipopt_options.max_iter")
     assert open(TINY).read().startswith("{")  # output_file never touched the scenario
+
+
+def test_fleet_objects_refuse_pickling_with_a_type_error():
+    # Like Scenario before it was guarded, a fleet object at protocol 0 or 1 would reach
+    # copyreg's bare pybind11 base object and abort the interpreter.
+    completed = run_python("""
+        fleet = uavrelay.generate_fleet("fleet", 1, K=4, N=20, M=2)
+        plan = uavrelay.empty_fleet_plan(fleet, "fd")
+        for value in (fleet, plan):
+            for protocol in range(pickle.HIGHEST_PROTOCOL + 1):
+                try:
+                    pickle.dumps(value, protocol=protocol)
+                    print("pickled", type(value).__name__, protocol)
+                except TypeError as error:
+                    print("TypeError", "cannot pickle uavrelay.Fleet" in str(error))
+    """)
+    expect_ok(completed)
+    assert completed.stdout.splitlines() == ["TypeError True"] * (2 * (pickle.HIGHEST_PROTOCOL + 1)), completed.stdout
