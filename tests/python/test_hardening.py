@@ -203,7 +203,7 @@ def test_fleet_objects_refuse_pickling_with_a_type_error():
     # Like Scenario before it was guarded, a fleet object at protocol 0 or 1 would reach
     # copyreg's bare pybind11 base object and abort the interpreter.
     completed = run_python("""
-        fleet = uavrelay.generate_fleet("fleet", 1, K=4, N=20, M=2)
+        fleet = uavrelay.generate_fleet("fleet", 1, K=4, M=2)
         plan = uavrelay.empty_fleet_plan(fleet, "fd")
         for value in (fleet, plan):
             for protocol in range(pickle.HIGHEST_PROTOCOL + 1):
