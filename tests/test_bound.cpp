@@ -9,6 +9,7 @@
 #include <random>
 
 #include "bound/reach.hpp"
+#include "evaluate_fixtures.hpp"
 #include "test_support.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
@@ -20,6 +21,12 @@ namespace {
 using namespace uavrelay;
 using uavrelay::testing::default_scenario;
 using uavrelay::testing::make_device;
+
+bool violated_constraints_contain(const Evaluation& ev, const std::string& name) {
+  for (const auto& v : ev.violations)
+    if (v.constraint == name) return true;
+  return false;
+}
 
 // ---- The reachable region ----
 
@@ -443,6 +450,59 @@ TEST(Bound, MaxThroughputReportsItsThroughputGap) {
   EXPECT_GT(r.throughput_upper_bound_mbit, 0);
   EXPECT_NEAR(r.throughput_gap_mbit, r.throughput_upper_bound_mbit - r.evaluation.total_throughput_bits / 1e6, 1e-9);
   EXPECT_GE(r.throughput_gap_mbit, -1e-6);
+}
+
+// ---- Evaluator, rates and bound agree on negative entries ----
+
+// Two devices right under a hovering UAV (unit-rate channel: a full slot carries 2 Mbit): A
+// needs the whole band in both its uplink slots, B a share of 0.9e-3 more. No plan serves
+// both, so the bound is 1. Each of 1000 devices that no plan can serve (1e6 Mbit) holds an
+// uplink share of -0.999e-6 in those slots, within the per-entry range; signed, they would free
+// 0.999e-3 of the band for B.
+struct NegativeSharesCase {
+  Scenario scenario = uavrelay::testing::unit_rate_scenario(6);
+  Plan plan;
+  NegativeSharesCase() {
+    scenario.devices.push_back(uavrelay::testing::unit_device("A", 4.0, 1, 2));
+    scenario.devices.push_back(uavrelay::testing::unit_device("B", 0.0036, 1, 2));
+    for (int k = 0; k < 1000; ++k) scenario.devices.push_back(uavrelay::testing::unit_device("n" + std::to_string(k), 1e6, 1, 2));
+    plan = empty_plan(scenario, Duplex::FD);
+    for (int n : {1, 2}) {
+      uavrelay::testing::set_uplink(plan, 0, n, 1.0, 1.0);
+      uavrelay::testing::set_uplink(plan, 1, n, 0.9e-3, 1.0);
+      for (int k = 2; k < scenario.num_devices(); ++k) plan.devices[k].uplink_bandwidth[n - 1] = -0.999e-6;
+    }
+    for (int n = 3; n <= 6; ++n) {
+      uavrelay::testing::set_downlink(plan, 0, n, 0.5, 1.0);
+      uavrelay::testing::set_downlink(plan, 1, n, 0.01, 1.0);
+    }
+    plan.devices[0].served = plan.devices[1].served = true;
+  }
+};
+
+TEST(Bound, NegativeSharesWithinToleranceBuyNoDeviceAboveTheBound) {
+  const NegativeSharesCase c;
+  const BoundResult b = bound(c.scenario, Duplex::FD);
+  EXPECT_EQ(b.upper_bound, 1);
+  const Evaluation ev = evaluate(c.scenario, c.plan);
+  EXPECT_TRUE(!ev.valid || ev.served <= b.upper_bound) << evaluation_report(c.scenario, ev);
+  EXPECT_TRUE(violated_constraints_contain(ev, "uplink-bandwidth")) << evaluation_report(c.scenario, ev);
+  // Without the negative entries the plan is the same over-full band: refused the same way.
+  Plan clean = c.plan;
+  for (int k = 2; k < c.scenario.num_devices(); ++k) std::fill(clean.devices[k].uplink_bandwidth.begin(), clean.devices[k].uplink_bandwidth.end(), 0.0);
+  EXPECT_FALSE(evaluate(c.scenario, clean).valid);
+}
+
+TEST(Bound, CertifiedSolveOfTheNegativeSharesCaseStaysWithinTheBound) {
+  NegativeSharesCase c;
+  c.scenario.devices.resize(2);  // A and B: the solver has nothing to gain from the others
+  const BoundResult b = bound(c.scenario, Duplex::FD);
+  EXPECT_EQ(b.upper_bound, 1);
+  const SolveResult r = solve(c.scenario, Settings{});
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_TRUE(r.evaluation.valid);
+  EXPECT_LE(r.evaluation.served, b.upper_bound);
+  EXPECT_LE(r.evaluation.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit);
 }
 
 TEST(Bound, SettingsKeyAndInvalidScenario) {

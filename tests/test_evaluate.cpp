@@ -246,6 +246,37 @@ TEST(EvaluatePower, NegativeDownlinkPowerBreaksOnlyItsSign) {
   EXPECT_EQ(Names{"downlink-power-negative"}, violated_constraints(evaluate(s, plan)));
 }
 
+// Entries just above -1e-6 pass their own range check but count as 0 in the rates, so they
+// count as 0 in the slot sums too: they free no budget for the other devices (docs/BOUND.md).
+TEST(EvaluateBandwidth, NegativeEntriesWithinToleranceFreeNoBandwidth) {
+  Scenario s = paper_scenario();
+  for (int k = 0; k < 1000; ++k) s.devices.push_back(make_device("n" + std::to_string(k), {200, 200}, 1, 2, 10));
+  Plan plan = empty_plan(s, Duplex::FD);
+  set_uplink(plan, 0, 4, 1.0, 0.0);
+  set_uplink(plan, 1, 4, 0.5e-3, 0.0);  // the positive shares sum to 1.0005
+  // 1000 shares of -0.9e-6, each within its range: signed they would bring the sum to 0.9996.
+  for (int k = 2; k < s.num_devices(); ++k) plan.devices[k].uplink_bandwidth[3] = -0.9e-6;
+  const Evaluation e = evaluate(s, plan);
+  EXPECT_EQ(Names{"uplink-bandwidth"}, violated_constraints(e));
+  EXPECT_NEAR(0.5e-3, only_violation(e).amount, 1e-12);  // a 1002-term sum of values <= 1
+  // Without the second device's share the plan is valid, negative entries and all.
+  plan.devices[1].uplink_bandwidth[3] = 0.0;
+  EXPECT_TRUE(evaluate(s, plan).valid);
+}
+
+TEST(EvaluatePower, NegativeEntriesWithinToleranceFreeNoDownlinkPower) {
+  Scenario s = paper_scenario();
+  for (int k = 0; k < 200; ++k) s.devices.push_back(make_device("n" + std::to_string(k), {200, 200}, 1, 2, 10));
+  Plan plan = empty_plan(s, Duplex::FD);
+  plan.devices[0].downlink_power_w[15] = s.uav_power_w * (1 + 1e-4);
+  // 200 entries of -0.9e-6 P_U each, every one within its range: signed, they would bring the
+  // slot's sum down to P_U (1 - 0.8e-4); clipped, the sum stays 1e-4 above P_U.
+  for (int k = 2; k < s.num_devices(); ++k) plan.devices[k].downlink_power_w[15] = -0.9e-6 * s.uav_power_w;
+  const Evaluation e = evaluate(s, plan);
+  EXPECT_EQ(Names{"downlink-power"}, violated_constraints(e));
+  EXPECT_NEAR(1e-4 * s.uav_power_w, only_violation(e).amount, 1e-9 * s.uav_power_w);  // rounding of a 200-term sum
+}
+
 TEST(EvaluatePower, DownlinkSumAbovePuBreaksOnlyDownlinkPower) {
   const Scenario s = paper_scenario();
   Plan plan = empty_plan(s, Duplex::FD);
