@@ -505,6 +505,43 @@ TEST(Bound, CertifiedSolveOfTheNegativeSharesCaseStaysWithinTheBound) {
   EXPECT_LE(r.evaluation.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit);
 }
 
+// ---- Bounds rounded outward ----
+
+// When every device's S_k fits, the throughput bound is sum_k S_k, and a plan delivering every
+// bit has the evaluator's total sum_k D_k[N] = the same sum taken in bits: the bound must not
+// be below it by the rounding of the two sums (it was, by ulps, in 144 of 800 Fig. 10 rows).
+TEST(Bound, ThroughputBoundIsNeverBelowTheSumOfAllDataInBits) {
+  int binding = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    GeneratorRequest req;
+    req.preset = "fig10";
+    req.seed = seed;
+    req.overrides = {{"area", "600"}};
+    const Scenario s = generate_scenario(req);
+    double all_bits = 0;
+    for (const Device& d : s.devices) all_bits += d.data_bits;
+    for (bool lp : {false, true}) {
+      BoundSettings settings;
+      settings.throughput = lp;
+      const BoundResult b = bound(s, Duplex::FD, settings);
+      EXPECT_GE(b.throughput_upper_bound_mbit, all_bits / 1e6) << "seed " << seed << " lp " << lp;
+      // The loosening is for rounding only: far below the evaluator's 1e-6.
+      if (b.throughput_upper_bound_mbit <= all_bits / 1e6 * (1 + 1e-8)) ++binding;
+    }
+  }
+  EXPECT_GT(binding, 0);  // the case in question occurs (sum_k S_k is the bound)
+  // And a solve that delivers every bit reports a gap >= 0 (Fig. 10, x 600, seed 2).
+  GeneratorRequest req;
+  req.preset = "fig10";
+  req.seed = 2;
+  req.overrides = {{"area", "600"}};
+  Settings settings;
+  settings.objective = Objective::MaxThroughput;
+  const SolveResult r = solve(generate_scenario(req), settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_GE(r.throughput_gap_mbit, 0.0);
+}
+
 TEST(Bound, SettingsKeyAndInvalidScenario) {
   Settings settings;
   apply_setting(settings, "compute_bound", "false");

@@ -309,7 +309,13 @@ int knapsack_bound(const Capacities& c, Duplex duplex) {
   return count;
 }
 
-// sum_k min(S_k, what its windows could carry at best): the throughput bound without the LP.
+// Relative loosening of a bound computed as a plain sum (the simple throughput bound): the sum
+// of K + N terms in double is exact up to (K + N) * 1.1e-16 relative, far below 1e-9 for any
+// size the scenario limits allow (K N <= 2e7), so the rounded sum is never below the true one.
+constexpr double kSumRoundingLoosening = 1e-9;
+
+// sum_k min(S_k, what its windows could carry at best): the throughput bound without the LP,
+// rounded outward (a plan delivering every bit, sum_k S_k summed in bits, must not exceed it).
 double simple_throughput_bound(const Capacities& c) {
   double total = 0, all_downlink = 0;
   for (double d : c.downlink_mbit) all_downlink += d;
@@ -320,7 +326,7 @@ double simple_throughput_bound(const Capacities& c) {
     for (int n = c.windows[k].downlink_first; n <= c.windows[k].downlink_last; ++n) down += c.downlink_mbit[n - 1];
     total += std::min({c.data_mbit[k], up, down});
   }
-  return std::min(total, all_downlink);
+  return std::min(total, all_downlink) * (1 + kSumRoundingLoosening);
 }
 
 }  // namespace
