@@ -174,8 +174,11 @@ BitsModel bits_model(const Capacities& c, const std::vector<bool>& included) {
   m.down.assign(K, std::vector<int>(N, -1));
   for (int k = 0; k < K; ++k) {
     if (!included[k]) continue;
+    // A slot whose full-band uplink carries nothing (its rate underflows to 0 far away) gets no
+    // column: u = 0 there, exactly, and no row divides by its capacity.
     for (int n = c.windows[k].uplink_first; n <= c.windows[k].uplink_last; ++n)
-      m.up[k][n - 1] = m.lp.add_column(0, std::min(c.data_mbit[k], c.uplink_mbit[k][n - 1] * (1 + kTolerance)), 0);
+      if (c.uplink_mbit[k][n - 1] > 0)
+        m.up[k][n - 1] = m.lp.add_column(0, std::min(c.data_mbit[k], c.uplink_mbit[k][n - 1] * (1 + kTolerance)), 0);
     for (int n = c.windows[k].downlink_first; n <= c.windows[k].downlink_last; ++n)
       m.down[k][n - 1] = m.lp.add_column(0, std::min(c.data_mbit[k], c.downlink_mbit[n - 1]), 0);
   }
@@ -228,25 +231,36 @@ void add_fd_time_sharing(BitsModel& m, const Capacities& c, const std::vector<bo
   for (int i = 0; i < c.num_slots; ++i) {
     std::vector<std::pair<int, double>> uplink, downlink;
     std::vector<double> worst(num_intervals, INFINITY);
+    double slot_data_mbit = 0;  // no slot delivers more than all the data of its devices
     for (int k = 0; k < c.num_devices; ++k) {
       if (!included[k]) continue;
       if (m.up[k][i] >= 0) {
         uplink.push_back({m.up[k][i], 1.0 / c.uplink_mbit[k][i]});
-        for (int l = 0; l < num_intervals; ++l)
-          worst[l] = std::min(worst[l], c.uplink_mbit[k][i] / c.uplink_at_level_mbit[k][i][l]);
+        for (int l = 0; l < num_intervals; ++l) {
+          // G(0) / G(P_l); inf/inf is no information, so 1 (the loosest m).
+          const double ratio = c.uplink_mbit[k][i] / c.uplink_at_level_mbit[k][i][l];
+          worst[l] = std::min(worst[l], std::isnan(ratio) ? 1.0 : ratio);
+        }
       }
-      if (m.down[k][i] >= 0) downlink.push_back({m.down[k][i], 1.0});
+      if (m.down[k][i] >= 0) {
+        downlink.push_back({m.down[k][i], 1.0});
+        slot_data_mbit += c.data_mbit[k];
+      }
     }
     if (uplink.empty() || downlink.empty()) continue;  // no interference to trade in this slot
     std::vector<std::pair<int, double>> lambdas, levels;
     for (int l = 0; l < num_intervals; ++l) {
       const int lambda = m.lp.add_column(0, 1, 0);
-      const int w = m.lp.add_column(0, kInf, 0);
+      // m_l infinite: under interference P_l every uplink of the slot carries nothing, w_l = 0.
+      const bool uplinks_silenced = !std::isfinite(worst[l]);
+      const int w = m.lp.add_column(0, uplinks_silenced ? 0.0 : kInf, 0);
       lambdas.push_back({lambda, 1.0});
       levels.push_back({w, -1.0});
       // m_l shaved by 1e-9 relative for rounding: a smaller m only loosens the row.
-      m.lp.add_row({{w, std::max(1.0, worst[l] * (1 - 1e-9))}, {lambda, -(1 + kTolerance)}}, -kInf, 0);
-      downlink.push_back({lambda, -c.downlink_at_level_mbit[i][l]});
+      if (!uplinks_silenced)
+        m.lp.add_row({{w, std::max(1.0, worst[l] * (1 - 1e-9))}, {lambda, -(1 + kTolerance)}}, -kInf, 0);
+      // F_l capped by the slot's data (sum_k v <= sum_k S_k anyway), so it is never infinite.
+      downlink.push_back({lambda, -std::min(c.downlink_at_level_mbit[i][l], slot_data_mbit * (1 + kTolerance))});
     }
     m.lp.add_row(lambdas, -kInf, 1);
     uplink.insert(uplink.end(), levels.begin(), levels.end());
@@ -269,7 +283,8 @@ void add_uplink_shares(BitsModel& m, const Capacities& c, const std::vector<bool
         continue;
       }
       const int a1 = m.lp.add_column(0, 1 + kTolerance, 0);
-      m.lp.add_row({{m.up[k][i], 1.0}, {a1, -c.uplink_mbit[k][i]}}, -kInf, 0);
+      // u <= a1 * capacity; an infinite capacity (no path loss left) caps nothing.
+      if (std::isfinite(c.uplink_mbit[k][i])) m.lp.add_row({{m.up[k][i], 1.0}, {a1, -c.uplink_mbit[k][i]}}, -kInf, 0);
       m.lp.add_row({{a1, 1.0}, {m.served[k], -c.threshold_share[k][i]}}, 0, kInf);
       row.push_back({a1, 1.0});
     }
