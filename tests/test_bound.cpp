@@ -544,18 +544,19 @@ TEST(Bound, ThroughputBoundIsNeverBelowTheSumOfAllDataInBits) {
 
 // ---- Capacities that underflow ----
 
-// Path-loss exponent 14: two devices under q_I, the UAV bound for the gateway 725 m away (at
-// V delta = 25 m per slot it must leave at once). From slot 11 on the UAV is > 226 m from the
+// Path-loss exponent 10: two devices under q_I, the UAV bound for the gateway 1450 m away (at
+// V delta = 50 m per slot it must leave at once). From slot 18 on the UAV is > 850 m from the
 // devices and the full-band SNR (< 1e-16) rounds log2(1 + SNR) to 0: their uplink windows
 // 1..28 hold slots of capacity exactly 0. Both devices are servable in the first slots.
 Scenario underflow_case() {
   Scenario s = default_scenario(30);
   s.altitude_m = 10;
+  s.max_speed_mps = 100;
   s.start_m = {0, 0};
-  s.end_m = {725, 0};
-  s.gateway_m = {725, 0};
-  s.pathloss_exponent = 14;
-  s.ref_gain = db_to_linear(61.5);
+  s.end_m = {1450, 0};
+  s.gateway_m = {1450, 0};
+  s.pathloss_exponent = 10;
+  s.ref_gain = db_to_linear(21.5);
   s.devices.push_back(make_device("d1", {0, 0}, 1, 1, 28));
   s.devices.push_back(make_device("d2", {5, 0}, 1, 1, 28));
   return s;
@@ -564,7 +565,7 @@ Scenario underflow_case() {
 TEST(Bound, ZeroCapacitySlotsKeepTheMilpUsable) {
   const Scenario s = underflow_case();
   // The premise: a slot of the window where the rate is exactly 0 from every reachable point.
-  const double far_d2 = s.altitude_m * s.altitude_m + 600.0 * 600.0;
+  const double far_d2 = s.altitude_m * s.altitude_m + 850.0 * 850.0;
   ASSERT_EQ(0.0, link_rate_bps(1.0, s.bandwidth_hz,
                                link_snr(std::exp(-kEulerGamma), s.ref_gain, s.devices[0].power_w * 1.1, far_d2,
                                         s.pathloss_exponent, s.noise_w)));

@@ -174,6 +174,26 @@ TEST(InteriorPoint, IterationLimitIsReportedWithTheLastPoint) {
   EXPECT_EQ(r.x.size(), 2u);
 }
 
+// Rows that cannot be evaluated at the start (NaN) end the solve at once with the reason, and
+// the result is whole: it used to read the bound multipliers before they existed (a crash).
+TEST(InteriorPoint, RowsNotFiniteAtTheStartIsAnEvaluationFailure) {
+  // Like the model's programs, its derivatives() fails where the rows are not finite.
+  struct NotFiniteProgram : LambdaProgram {
+    bool derivatives(const double* x, const double* w, double* out, double* j, double* h) const override {
+      LambdaProgram::derivatives(x, w, out, j, h);
+      return std::isfinite(out[0]);
+    }
+  } p;
+  static_cast<LambdaProgram&>(p) = disc_program();
+  p.s.x_lower = {0, 0};
+  p.g = [](const double*, double* g) { g[0] = std::nan(""); };
+  const IpmResult r = solve(p, {0.5, 0.5}, IpmSettings{});
+  EXPECT_EQ(r.status, IpmStatus::EvaluationFailure) << r.message;
+  EXPECT_NE(r.message.find("not finite at the start"), std::string::npos) << r.message;
+  ASSERT_EQ(r.lower_bound_multipliers.size(), 2u);
+  EXPECT_EQ(r.lower_bound_multipliers[0], 0.0);
+}
+
 // A random quasi-definite matrix [[A, B^T], [B, -C]] (A, C diagonally dominant positive):
 // the factor solves it to rounding, and A x recomputes the right-hand side.
 TEST(QuasiDefiniteLdl, SolvesARandomQuasiDefiniteSystem) {

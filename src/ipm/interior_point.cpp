@@ -380,7 +380,8 @@ void InteriorPoint::fill_result(IpmResult& result) const {
   for (int e = 0; e < me_; ++e) result.row_multipliers[eq_[e].row] += eq_[e].scale * w_[e] / cost_scale_;
   result.lower_bound_multipliers.assign(n, 0.0);
   result.upper_bound_multipliers.assign(n, 0.0);
-  for (int f = 0; f < nf_; ++f) {
+  // A failed start returns before the bound multipliers exist: they stay 0.
+  for (int f = 0; f < nf_ && static_cast<int>(zl_.size()) == nf_ && static_cast<int>(zu_.size()) == nf_; ++f) {
     result.lower_bound_multipliers[var_of_free_[f]] = zl_[f] / cost_scale_;
     result.upper_bound_multipliers[var_of_free_[f]] = zu_[f] / cost_scale_;
   }

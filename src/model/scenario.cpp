@@ -61,6 +61,65 @@ bool check_power(Checker& check, const std::string& path, double watt) {
   return false;
 }
 
+// The ranges of docs/FILES.md ("Ranges"): wide enough for any physical scenario, narrow enough
+// that every SNR, rate and bit count the model computes is a finite, normal double (the
+// extremes combined give SNRs between 1e-215 and 1e120). Beyond them the arithmetic ends in
+// inf or NaN and the solvers, the bound and the evaluator would have nothing sound to say.
+constexpr double kMaxCoordinateM = 1e15;
+constexpr double kMinAltitudeM = 1e-3, kMaxAltitudeM = 1e8;
+constexpr double kMaxSpeedMps = 1e9, kMaxSlotS = 1e6;
+constexpr double kMaxBandwidthHz = 1e15;
+constexpr double kMaxPathlossExponent = 10;
+constexpr double kMaxAbsDb = 300;  // powers (dBm), noise (dBm), omega_0, rho_RSI, Rician K (dB)
+constexpr double kMaxDataMbit = 1e15, kMaxCacheMbit = 1e18;
+
+// Reports `shown` outside [low, high]; values that already failed (non-finite, wrong sign) are
+// reported once, by their own check.
+void check_range(Checker& check, const std::string& path, double shown, double low, double high,
+                 const std::string& unit) {
+  if (!std::isfinite(shown) || (shown >= low && shown <= high)) return;
+  check.add(path, "must be between " + number_text(low) + unit + " and " + number_text(high) + unit + ", got " +
+                      number_text(shown) + unit + " (the range of docs/FILES.md)");
+}
+
+void check_position_range(Checker& check, const std::string& path, Vec2 p) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+  if (std::fabs(p.x) <= kMaxCoordinateM && std::fabs(p.y) <= kMaxCoordinateM) return;
+  check.add(path, "each coordinate must be within +-" + number_text(kMaxCoordinateM) + " m, got [" + number_text(p.x) +
+                      ", " + number_text(p.y) + "] (the range of docs/FILES.md)");
+}
+
+// A power or gain in dB(m): only when it is a finite positive linear value (else its own check
+// has reported it).
+void check_db_range(Checker& check, const std::string& path, double linear, bool dbm) {
+  if (!(linear > 0) || !std::isfinite(linear)) return;
+  check_range(check, path, dbm ? watt_to_dbm(linear) : linear_to_db(linear), -kMaxAbsDb, kMaxAbsDb, dbm ? " dBm" : " dB");
+}
+
+void check_ranges(Checker& check, const Scenario& s) {
+  check_range(check, "slot_s", s.slot_s, 0, kMaxSlotS, " s");
+  check_position_range(check, "gateway_m", s.gateway_m);
+  if (s.altitude_m > 0) check_range(check, "uav.altitude_m", s.altitude_m, kMinAltitudeM, kMaxAltitudeM, " m");
+  check_range(check, "uav.max_speed_mps", s.max_speed_mps, 0, kMaxSpeedMps, " m/s");
+  check_position_range(check, "uav.start_m", s.start_m);
+  check_position_range(check, "uav.end_m", s.end_m);
+  check_db_range(check, "uav.power_dbm", s.uav_power_w, true);
+  check_range(check, "uav.cache_mbit", s.cache_bits / 1e6, 0, kMaxCacheMbit, " Mbit");
+  check_range(check, "channel.bandwidth_hz", s.bandwidth_hz, 0, kMaxBandwidthHz, " Hz");
+  check_db_range(check, "channel.noise_dbm", s.noise_w, true);
+  check_db_range(check, "channel.ref_gain_db", s.ref_gain, false);
+  check_range(check, "channel.pathloss_exponent", s.pathloss_exponent, 0, kMaxPathlossExponent, "");
+  check_db_range(check, "channel.rsi_db", s.rsi, false);  // 0 (null) is allowed and has no dB
+  check_db_range(check, "channel.rician_k_db", s.rician_k, false);
+  for (std::size_t k = 0; k < s.devices.size() && k < static_cast<std::size_t>(kMaxDevices); ++k) {
+    const Device& d = s.devices[k];
+    const std::string path = "devices[" + std::to_string(k) + "]";
+    check_position_range(check, path + ".position_m", d.position_m);
+    check_range(check, path + ".data_mbit", d.data_bits / 1e6, 0, kMaxDataMbit, " Mbit");
+    check_db_range(check, path + ".power_dbm", d.power_w, true);
+  }
+}
+
 }  // namespace
 
 std::vector<InputProblem> validate(const Scenario& s) {
@@ -135,6 +194,7 @@ std::vector<InputProblem> validate(const Scenario& s) {
       check.add(path + ".end_slot", "must be >= start_slot (" + std::to_string(d.start_slot) + "), got " +
                                         std::to_string(d.end_slot));
   }
+  check_ranges(check, s);
   return check.problems;
 }
 
