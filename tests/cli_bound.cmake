@@ -28,3 +28,23 @@ add_test(NAME cli_bound_solve_optimal
          COMMAND ${_bound_expect} 0 [=[status +optimal]=] -- ${UAVRELAY_CLI_EXE} solve ${_bound_tiny} -q -o ${CMAKE_CURRENT_BINARY_DIR}/cli_bound_solve_optimal.plan.json)
 add_test(NAME cli_bound_solve_off
          COMMAND ${_bound_expect} 0 [=[status +converged]=] -- ${UAVRELAY_CLI_EXE} solve ${_bound_tiny} -q --set compute_bound=false -o ${CMAKE_CURRENT_BINARY_DIR}/cli_bound_solve_off.plan.json)
+# Ctrl-C ends `bound` at once (exit 130) in every phase: reading, the capacities, the model
+# build, CBC's root LP and search (K 5,000; Clp used to swallow it and the bound ran on to
+# exit 0). SIGINT after 0.5, 2 and 6 s of a bound allowed 60 s; at most 3 s more is allowed
+# (a shared machine), where the old behaviour took 20-60 s.
+add_test(NAME cli_bound_ctrl_c_ends_it
+         COMMAND sh -c [=[
+exe=$0; w=$1
+rm -rf "$w"; mkdir -p "$w"
+"$exe" generate --preset fig10 --set K=5000 -o "$w/k5000.json" || exit 1
+for delay in 0.5 2 6; do
+  started=$(date +%s.%N)
+  timeout -s INT --preserve-status "$delay" "$exe" bound "$w/k5000.json" --time-limit 60 > "$w/out" 2>&1; rc=$?
+  ended=$(date +%s.%N)
+  cat "$w/out"
+  echo "SIGINT after $delay s: exit $rc, $(awk "BEGIN { print $ended - $started }") s"
+  [ "$rc" -eq 130 ] || { echo "FAIL: exit $rc, expected 130"; exit 1; }
+  awk "BEGIN { exit !($ended - $started <= $delay + 3) }" || { echo "FAIL: too slow to end"; exit 1; }
+done
+]=] ${UAVRELAY_CLI_EXE} ${CMAKE_CURRENT_BINARY_DIR}/cli_bound_ctrl_c)
+set_tests_properties(cli_bound_ctrl_c_ends_it PROPERTIES TIMEOUT 120)

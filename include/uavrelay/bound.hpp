@@ -11,8 +11,10 @@
 namespace uavrelay {
 
 struct BoundSettings {
-  // Wall-clock limit of the MILP (s). When it runs out, the best bound the branch and bound
-  // has proven so far is returned (never below the optimum), with milp_optimal = false.
+  // Wall-clock limit of the whole bound (s), every phase. When it runs out, the best bound
+  // proven so far is returned (never below the optimum): the MILP's best proven bound
+  // (milp_optimal = false), else the knapsack, else (method "trivial") the devices that have
+  // both windows; for the throughput the simple bound, else all the data.
   double time_limit_s = 30;
   // Also solve the throughput LP (throughput_upper_bound_mbit); false leaves it at the
   // simple bound sum_k S_k capped by what each device's link could carry.
@@ -27,16 +29,21 @@ struct BoundResult {
   double throughput_upper_bound_mbit = 0;
   // How upper_bound was obtained: "milp" (the relaxation solved to optimality),
   // "milp-time-limit" (CBC stopped: its best proven bound), "knapsack" (CBC gave nothing
-  // usable: the cardinality knapsack of the per-slot capacities).
+  // usable, or the MILP could not fit in the time or memory: the cardinality knapsack of the
+  // per-slot capacities), "trivial" (the time ran out before the capacities).
   std::string method;
   // True when the MILP relaxation was solved to optimality (method "milp").
   bool milp_optimal = false;
-  // "lp" (the throughput LP solved to optimality) or "simple" (sum of capped S_k).
+  // "lp" (the throughput LP solved to optimality), "simple" (sum of capped S_k) or "trivial"
+  // (sum of S_k).
   std::string throughput_method;
   // Devices the bound's preprocessing excludes (no window, rate threshold out of reach,
   // S_k more than the reachable links or the cache can carry).
   int excluded_devices = 0;
   double seconds = 0;  // wall clock of the whole bound
+  // Ctrl-C (SIGINT) arrived while the bound ran: it stopped early with a weaker but valid
+  // bound, and the signal was passed on to the handler in place before (docs/BOUND.md).
+  bool interrupted = false;
 };
 
 // The scenario must be valid (require_valid is called). Never throws for a valid scenario.

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "bound/reach.hpp"
+#include <functional>
+
 #include "lp/linear_program.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
@@ -21,6 +23,36 @@ namespace {
 
 using bound_detail::Disc;
 using lp::LinearProgram;
+using Clock = std::chrono::steady_clock;
+
+// The bound's wall-clock limit and Ctrl-C, checked between devices while the capacities and the
+// models are built (CBC and Clp check them themselves, lp::LinearProgram::minimize).
+class Deadline {
+ public:
+  Deadline(Clock::time_point started, double limit_s) : started_(started), limit_s_(limit_s) {}
+  double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+  double left_s() const { return limit_s_ - elapsed_s(); }
+  bool passed() const { return lp::InterruptScope::interrupted() || left_s() <= 0; }
+
+ private:
+  Clock::time_point started_;
+  double limit_s_;
+};
+
+// Thrown while a model is built when the deadline passes: the bound falls back to the next
+// simpler one.
+struct OutOfTime {};
+void check(const Deadline& deadline) {
+  if (deadline.passed()) throw OutOfTime{};
+}
+
+// Before a model is built its size is estimated; it is attempted only if CBC can load it
+// (memory: a few hundred bytes per nonzero in CBC's copies) and the time left allows Clp's
+// first LP at this many nonzeros per second (measured: the root LP of K 5,000, N 70, FD,
+// 1.5e6 nonzeros, takes 6-7 CPU s; Clp's start on it cannot be interrupted, and a shared
+// machine gives a fraction of a core, hence the margin).
+constexpr double kMaxNonzeros = 5e6;
+constexpr double kNonzerosPerSecond = 5e4;
 
 // Twice the evaluator's relative tolerance (MODEL.md: 1e-6): every budget, cap and target is
 // loosened by it, so that a plan the evaluator passes by its tolerance is still feasible here.
@@ -48,9 +80,12 @@ struct Capacities {
   // FD self-interference ((R7) of docs/BOUND.md): levels P_0 = 0 < ... < P_L of the
   // downlink power in a slot, and per slot n and interval l = [P_l, P_l+1]: the downlink
   // Mbit at P_l+1 and, per device, the full-band uplink Mbit under interference phi P_l.
+  // m_l[n] = min over the modelled devices k with n in UL_k (and a non-zero capacity) of
+  // G_k[n](0) / G_k[n](P_l), for the served model (servable devices) and the throughput model
+  // (devices with both windows); filled by add_fd_levels, only when a model is built.
   std::vector<double> power_levels_w;
   std::vector<std::vector<double>> downlink_at_level_mbit;  // [i][l], l = 0..L-1 (at P_l+1)
-  std::vector<std::vector<std::vector<double>>> uplink_at_level_mbit;  // [k][i][l] (at P_l)
+  std::vector<std::vector<double>> worst_ratio_servable, worst_ratio_all;  // [i][l]
 };
 
 // Ingredient 1: slot n lies within V delta (n - 1) of q_I and V delta (N - n) of q_F (each step
@@ -97,7 +132,7 @@ std::vector<double> fd_power_levels(const Scenario& s) {
   return levels;
 }
 
-Capacities capacities(const Scenario& s, Duplex duplex) {
+Capacities capacities(const Scenario& s, Duplex duplex, const Deadline& deadline) {
   Capacities c;
   const bool fd_interference = duplex == Duplex::FD && s.rsi > 0;
   if (fd_interference) c.power_levels_w = fd_power_levels(s);
@@ -118,23 +153,19 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
   c.cache_mbit = (s.cache_bits + kTolerance * std::max(s.cache_bits, kMinBits)) / kBitsPerMbit;
   if (s.rate_threshold_bps > 0) c.threshold_share.assign(c.num_devices, std::vector<double>(s.slots, 0.0));
   for (int k = 0; k < c.num_devices; ++k) {
+    check(deadline);
     const Device& dev = s.devices[k];
     const Windows w = device_windows(s, k, duplex);
     c.windows.push_back(w);
     c.data_mbit.push_back(dev.data_bits / kBitsPerMbit);
     c.needed_mbit.push_back((dev.data_bits - kTolerance * std::max(dev.data_bits, kMinBits)) / kBitsPerMbit);
     std::vector<double> up(s.slots, 0.0);
-    std::vector<std::vector<double>> up_levels(fd_interference ? s.slots : 0);
     double up_total = 0, down_total = 0;
     bool threshold_reachable = true;
     for (int n = w.uplink_first; n <= w.uplink_last; ++n) {
       const int i = n - 1;
       const double d = bound_detail::distance_to_intersection(regions[i].first, regions[i].second, dev.position_m);
       up[i] = full_band_mbit(s, dev.power_w * (1 + kTolerance), d);
-      if (fd_interference)
-        for (int l = 0; l < num_intervals; ++l)
-          up_levels[i].push_back(
-              uplink_mbit_under_interference(s, dev.power_w * (1 + kTolerance), d, c.power_levels_w[l]));
       up_total += up[i] * (1 + kTolerance);
       if (s.rate_threshold_bps > 0) {
         // r1 >= r_thresh (1 - tol) needs a1 >= that over the full-band rate (Figure 4).
@@ -145,7 +176,6 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
     }
     for (int n = w.downlink_first; n <= w.downlink_last; ++n) down_total += c.downlink_mbit[n - 1];
     c.uplink_mbit.push_back(std::move(up));
-    c.uplink_at_level_mbit.push_back(std::move(up_levels));
     // A served device holds all its bits at the end of its uplink window, before any can
     // leave (the downlink window starts after it): S_k <= C.
     c.servable.push_back(w.uplink_length() > 0 && w.downlink_length() > 0 && threshold_reachable &&
@@ -153,6 +183,49 @@ Capacities capacities(const Scenario& s, Duplex duplex) {
                          c.needed_mbit[k] <= c.cache_mbit);
   }
   return c;
+}
+
+// The per-slot m_l[n] of (R7) for both models (Capacities::worst_ratio_*): K N L rates, so only
+// computed when a model is built.
+void add_fd_levels(Capacities& c, const Scenario& s, const Deadline& deadline) {
+  const int num_intervals = static_cast<int>(c.power_levels_w.size()) - 1;
+  if (num_intervals < 1) return;
+  const auto regions = reachable_regions(s);
+  c.worst_ratio_servable.assign(c.num_slots, std::vector<double>(num_intervals, INFINITY));
+  c.worst_ratio_all = c.worst_ratio_servable;
+  for (int k = 0; k < c.num_devices; ++k) {
+    check(deadline);
+    const Windows& w = c.windows[k];
+    if (w.uplink_length() == 0 || w.downlink_length() == 0) continue;  // in neither model
+    const Device& dev = s.devices[k];
+    for (int n = w.uplink_first; n <= w.uplink_last; ++n) {
+      const int i = n - 1;
+      if (!(c.uplink_mbit[k][i] > 0)) continue;  // no column (bits_model)
+      const double d = bound_detail::distance_to_intersection(regions[i].first, regions[i].second, dev.position_m);
+      for (int l = 0; l < num_intervals; ++l) {
+        // G(0) / G(P_l); inf/inf is no information, so 1 (the loosest m).
+        const double ratio =
+            c.uplink_mbit[k][i] / uplink_mbit_under_interference(s, dev.power_w * (1 + kTolerance), d, c.power_levels_w[l]);
+        const double m = std::isnan(ratio) ? 1.0 : ratio;
+        c.worst_ratio_all[i][l] = std::min(c.worst_ratio_all[i][l], m);
+        if (c.servable[k]) c.worst_ratio_servable[i][l] = std::min(c.worst_ratio_servable[i][l], m);
+      }
+    }
+  }
+}
+
+// Nonzeros of the model over the devices in `included` (bits_model, the served rows, the
+// shares, (R7)), counted per column as the functions below add them.
+double estimated_nonzeros(const Capacities& c, const std::vector<bool>& included, bool served, bool threshold) {
+  double up = 0, down = 0, devices = 0;
+  for (int k = 0; k < c.num_devices; ++k) {
+    if (!included[k]) continue;
+    up += c.windows[k].uplink_length();
+    down += c.windows[k].downlink_length();
+    ++devices;
+  }
+  const double levels = std::max(0.0, static_cast<double>(c.power_levels_w.size()) - 1);
+  return up * (threshold ? 11 : 7) + down * 5 + devices * (served ? 3 : 0) + c.num_slots * (3 + 6 * levels);
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -167,13 +240,14 @@ struct BitsModel {
 };
 
 // Ingredients 1-4 (reach, shares, windows, cache) for the devices in `included`.
-BitsModel bits_model(const Capacities& c, const std::vector<bool>& included) {
+BitsModel bits_model(const Capacities& c, const std::vector<bool>& included, const Deadline& deadline) {
   BitsModel m;
   const int K = c.num_devices, N = c.num_slots;
   m.up.assign(K, std::vector<int>(N, -1));
   m.down.assign(K, std::vector<int>(N, -1));
   for (int k = 0; k < K; ++k) {
     if (!included[k]) continue;
+    check(deadline);
     // A slot whose full-band uplink carries nothing (its rate underflows to 0 far away) gets no
     // column: u = 0 there, exactly, and no row divides by its capacity.
     for (int n = c.windows[k].uplink_first; n <= c.windows[k].uplink_last; ++n)
@@ -225,23 +299,18 @@ BitsModel bits_model(const Capacities& c, const std::vector<bool>& included) {
 // point). Relaxed by time-sharing over the intervals (lambda_l >= 0, sum <= 1, the convex hull
 // of the disjunction): sum_k u_k / G_k(0) = sum_l w_l, m_l w_l <= (1 + tol) lambda_l,
 // sum_k v_k <= sum_l F_l lambda_l.
-void add_fd_time_sharing(BitsModel& m, const Capacities& c, const std::vector<bool>& included) {
+void add_fd_time_sharing(BitsModel& m, const Capacities& c, const std::vector<bool>& included,
+                         const std::vector<std::vector<double>>& worst_ratio, const Deadline& deadline) {
   const int num_intervals = static_cast<int>(c.power_levels_w.size()) - 1;
   if (num_intervals < 1) return;
   for (int i = 0; i < c.num_slots; ++i) {
+    check(deadline);
     std::vector<std::pair<int, double>> uplink, downlink;
-    std::vector<double> worst(num_intervals, INFINITY);
+    const std::vector<double>& worst = worst_ratio[i];
     double slot_data_mbit = 0;  // no slot delivers more than all the data of its devices
     for (int k = 0; k < c.num_devices; ++k) {
       if (!included[k]) continue;
-      if (m.up[k][i] >= 0) {
-        uplink.push_back({m.up[k][i], 1.0 / c.uplink_mbit[k][i]});
-        for (int l = 0; l < num_intervals; ++l) {
-          // G(0) / G(P_l); inf/inf is no information, so 1 (the loosest m).
-          const double ratio = c.uplink_mbit[k][i] / c.uplink_at_level_mbit[k][i][l];
-          worst[l] = std::min(worst[l], std::isnan(ratio) ? 1.0 : ratio);
-        }
-      }
+      if (m.up[k][i] >= 0) uplink.push_back({m.up[k][i], 1.0 / c.uplink_mbit[k][i]});
       if (m.down[k][i] >= 0) {
         downlink.push_back({m.down[k][i], 1.0});
         slot_data_mbit += c.data_mbit[k];
@@ -272,9 +341,11 @@ void add_fd_time_sharing(BitsModel& m, const Capacities& c, const std::vector<bo
 // Uplink shares: sum_k a1[k][n] <= 1 (+ tol) with u <= a1 * full-band Mbit. Without a
 // threshold a1 is projected out (a1 = u / cap); with one, a1 is a column bounded below by
 // threshold_share * z_k.
-void add_uplink_shares(BitsModel& m, const Capacities& c, const std::vector<bool>& included, bool threshold) {
+void add_uplink_shares(BitsModel& m, const Capacities& c, const std::vector<bool>& included, bool threshold,
+                       const std::vector<std::vector<double>>& worst_ratio, const Deadline& deadline) {
   const int K = c.num_devices, N = c.num_slots;
   for (int i = 0; i < N; ++i) {
+    check(deadline);
     std::vector<std::pair<int, double>> row;
     for (int k = 0; k < K; ++k) {
       if (m.up[k][i] < 0 || !included[k]) continue;
@@ -290,7 +361,7 @@ void add_uplink_shares(BitsModel& m, const Capacities& c, const std::vector<bool
     }
     m.lp.add_row(row, -kInf, 1 + kTolerance);
   }
-  add_fd_time_sharing(m, c, included);
+  add_fd_time_sharing(m, c, included, worst_ratio, deadline);
 }
 
 // The cardinality knapsack of the simple bound: the smallest S_k first, while they fit in the
@@ -344,29 +415,46 @@ double simple_throughput_bound(const Capacities& c) {
   return std::min(total, all_downlink) * (1 + kSumRoundingLoosening);
 }
 
-}  // namespace
-
-BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& settings) {
-  const auto started = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
-  require_valid(scenario);
-  const Capacities c = capacities(scenario, duplex);
-  const int K = c.num_devices;
+// The bound when the time runs out before the capacities are known: every device that has
+// both windows, and all the data (a plan delivers at most S_k of each device).
+BoundResult trivial_bound(const Scenario& s, Duplex duplex) {
   BoundResult result;
-  result.excluded_devices = static_cast<int>(std::count(c.servable.begin(), c.servable.end(), false));
-  const int knapsack = knapsack_bound(c, duplex);
+  double all_mbit = 0;
+  for (int k = 0; k < s.num_devices(); ++k) {
+    const Windows w = device_windows(s, k, duplex);
+    if (w.uplink_length() > 0 && w.downlink_length() > 0) ++result.upper_bound;
+    else ++result.excluded_devices;
+    all_mbit += s.devices[k].data_bits / kBitsPerMbit;
+  }
+  result.method = "trivial";
+  result.throughput_method = "trivial";
+  result.throughput_upper_bound_mbit = all_mbit * (1 + kSumRoundingLoosening);
+  return result;
+}
 
-  // ---- max-served: the MILP (ingredients 1-6) ----
+// max-served: the MILP (ingredients 1-6), or the knapsack when it cannot be built or solved in
+// time. Fills upper_bound, method, milp_optimal.
+void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, const Deadline& deadline,
+                  BoundResult& result) {
+  const int K = c.num_devices;
+  const int knapsack = knapsack_bound(c, duplex);
+  result.upper_bound = knapsack;
+  result.method = "knapsack";
   if (knapsack == 0) {
     // Nothing fits even the knapsack: the MILP's optimum is 0 as well.
-    result.upper_bound = 0;
     result.method = "milp";
     result.milp_optimal = true;
-  } else {
-    BitsModel m = bits_model(c, c.servable);
+    return;
+  }
+  const bool threshold = scenario.rate_threshold_bps > 0;
+  const double nonzeros = estimated_nonzeros(c, c.servable, true, threshold);
+  if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return;
+  try {
+    BitsModel m = bits_model(c, c.servable, deadline);
     m.served.assign(K, -1);
     for (int k = 0; k < K; ++k) {
       if (!c.servable[k]) continue;
+      check(deadline);
       m.served[k] = m.lp.add_column(0, 1, -1.0, true);  // minimize -sum z_k
       // A served device gets its whole S_k up and down (MODEL.md "served").
       std::vector<std::pair<int, double>> up_row{{m.served[k], -c.needed_mbit[k]}};
@@ -381,43 +469,81 @@ BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& 
       // Only a served device's bits are modelled: the others' only fill the cache and bands.
       m.lp.add_row(cap_row, -kInf, 0);
     }
-    add_uplink_shares(m, c, c.servable, scenario.rate_threshold_bps > 0);
-    const auto outcome = m.lp.minimize(settings.time_limit_s, /*integer_objective=*/true);
-    if (outcome.usable_bound) {
-      // The served count is a whole number: the floor of CBC's best bound (a little loosened
-      // for its tolerances) is a bound; it is the MILP's optimum when a solution reaches it.
-      const double milp = std::floor(-outcome.best_bound + 1e-6);
-      result.upper_bound = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, knapsack);
-      result.milp_optimal =
-          outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(result.upper_bound);
-      result.method = result.milp_optimal ? "milp" : "milp-time-limit";
-    } else {
-      result.upper_bound = knapsack;
-      result.method = "knapsack";
-    }
+    add_uplink_shares(m, c, c.servable, threshold, c.worst_ratio_servable, deadline);
+    check(deadline);
+    const auto outcome = m.lp.minimize(deadline.left_s(), /*integer_objective=*/true);
+    if (!outcome.usable_bound) return;
+    // The served count is a whole number: the floor of CBC's best bound (a little loosened
+    // for its tolerances) is a bound; it is the MILP's optimum when a solution reaches it.
+    const double milp = std::floor(-outcome.best_bound + 1e-6);
+    result.upper_bound = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, knapsack);
+    result.milp_optimal =
+        outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(result.upper_bound);
+    result.method = result.milp_optimal ? "milp" : "milp-time-limit";
+  } catch (const OutOfTime&) {
+    // The knapsack stands.
   }
+}
 
-  // ---- throughput: the LP of the same ingredients, every device counting at most S_k ----
-  result.throughput_upper_bound_mbit = simple_throughput_bound(c);
-  result.throughput_method = "simple";
-  if (settings.throughput) {
-    std::vector<bool> included(K);
-    for (int k = 0; k < K; ++k) included[k] = c.windows[k].uplink_length() > 0 && c.windows[k].downlink_length() > 0;
-    BitsModel m = bits_model(c, included);
+// Throughput: the LP of the same ingredients, every device counting at most S_k, or the simple
+// bound when it cannot be built or solved in time.
+void throughput_bound(const Capacities& c, const Deadline& deadline, BoundResult& result) {
+  const int K = c.num_devices;
+  std::vector<bool> included(K);
+  for (int k = 0; k < K; ++k) included[k] = c.windows[k].uplink_length() > 0 && c.windows[k].downlink_length() > 0;
+  const double nonzeros = estimated_nonzeros(c, included, false, false);
+  if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return;
+  try {
+    BitsModel m = bits_model(c, included, deadline);
     for (int k = 0; k < K; ++k)
       for (int i = 0; i < c.num_slots; ++i)
         if (m.down[k][i] >= 0) m.lp.set_objective(m.down[k][i], -1.0);
-    add_uplink_shares(m, c, included, false);
-    const double left = std::max(0.01, settings.time_limit_s - elapsed());
-    const auto outcome = m.lp.minimize(left);
+    add_uplink_shares(m, c, included, false, c.worst_ratio_all, deadline);
+    check(deadline);
+    const auto outcome = m.lp.minimize(deadline.left_s());
     if (outcome.proven_optimal && outcome.usable_bound) {
       // Clp's optimum is exact up to its feasibility tolerance (1e-7 relative): loosened by 1e-6.
       const double lp = -outcome.best_bound * (1 + 1e-6) + 1e-6;
       result.throughput_upper_bound_mbit = std::max(0.0, std::min(result.throughput_upper_bound_mbit, lp));
       result.throughput_method = "lp";
     }
+  } catch (const OutOfTime&) {
+    // The simple bound stands.
   }
-  result.seconds = elapsed();
+}
+
+}  // namespace
+
+BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& settings) {
+  const auto started = Clock::now();
+  require_valid(scenario);
+  // Ctrl-C from here on stops the bound's work at once and is passed on (InterruptScope).
+  const lp::InterruptScope interrupt_scope;
+  const Deadline deadline(started, settings.time_limit_s);
+  BoundResult result;
+  try {
+    Capacities c = capacities(scenario, duplex, deadline);
+    result.excluded_devices = static_cast<int>(std::count(c.servable.begin(), c.servable.end(), false));
+    try {
+      add_fd_levels(c, scenario, deadline);
+    } catch (const OutOfTime&) {
+      c.worst_ratio_servable.clear();  // no model can be built: the fallbacks below
+    }
+    result.throughput_upper_bound_mbit = simple_throughput_bound(c);
+    result.throughput_method = "simple";
+    const bool levels_ready = c.power_levels_w.size() < 2 || !c.worst_ratio_servable.empty();
+    if (levels_ready) {
+      served_bound(c, scenario, duplex, deadline, result);
+      if (settings.throughput) throughput_bound(c, deadline, result);
+    } else {
+      result.upper_bound = knapsack_bound(c, duplex);
+      result.method = "knapsack";
+    }
+  } catch (const OutOfTime&) {
+    result = trivial_bound(scenario, duplex);
+  }
+  result.interrupted = lp::InterruptScope::interrupted();
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return result;
 }
 

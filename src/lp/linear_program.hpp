@@ -8,6 +8,21 @@
 
 namespace uavrelay::lp {
 
+// Ctrl-C while the bound or a CBC call runs (Clp would otherwise swallow it). While a scope is
+// alive a SIGINT sets a flag that the solves poll (they stop at their next iteration, node or
+// device) and that interrupted() reports, and is passed on at once to the handler in place
+// before: the default one ends the process (exit 130), Python's raises KeyboardInterrupt once
+// the call returns. Scopes nest (a count); the outermost restores the handler. An ignored
+// SIGINT stays ignored. interrupted() stays true until the next outermost scope begins.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  static bool interrupted();
+};
+
 class LinearProgram {
  public:
   int add_column(double lower, double upper, double objective, bool integer = false);
@@ -25,7 +40,10 @@ class LinearProgram {
     std::vector<double> solution;  // the column values, when proven optimal
   };
 
-  // Minimizes; CBC's calls are serialised (its solver driver keeps static state).
+  // Minimizes within `time_limit_s` of wall clock from the call (Ctrl-C ends it too, see
+  // InterruptScope); CBC's calls are serialised (its solver driver keeps static state).
+  // A pure LP stopped early has no usable bound; a MILP stopped after its root LP keeps the
+  // best bound proven so far (at least the root LP's).
   // `integer_objective`: every feasible objective value is a whole number, so the search may
   // stop once the best bound is within 0.99 of the incumbent (their floors then agree).
   Outcome minimize(double time_limit_s, bool integer_objective = false) const;

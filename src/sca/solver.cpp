@@ -977,7 +977,10 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
   const BoundResult upper = bound(scenario, settings.duplex, bound_settings);
   Settings rest = settings;
   if (settings.time_limit_s > 0) rest.time_limit_s = std::max(1e-3, settings.time_limit_s - upper.seconds);
-  SolveResult result = solve_to_target(scenario, rest, progress, start, stop, upper.upper_bound);
+  // Ctrl-C during the bound (passed on to the caller's handler, docs/BOUND.md) stops the solve.
+  const std::atomic<bool> interrupted_in_bound{true};
+  SolveResult result =
+      solve_to_target(scenario, rest, progress, start, upper.interrupted ? &interrupted_in_bound : stop, upper.upper_bound);
   result.upper_bound = upper.upper_bound;
   result.bound_method = upper.method;
   result.bound_s = upper.seconds;
