@@ -48,13 +48,13 @@ uavrelay_extreme_test(altitude_1e300_m
   2 [=[uav\.altitude_m: must be between]=])
 uavrelay_extreme_test(band_1e200_hz
   [=[sed 's/"bandwidth_hz": 20000000.0/"bandwidth_hz": 1e200/' "$1" > "$w/s.json"]=]
-  2 [=[channel\.bandwidth_hz: must be between]=])
+  2 [=[channel\.bandwidth_hz: must be at most 1e\+?15 Hz]=])
 uavrelay_extreme_test(powers_of_2000_dbm
   [=[sed 's/"power_dbm": [0-9.]*/"power_dbm": 2000/' "$1" > "$w/s.json"]=]
   2 [=[devices\[2\]\.power_dbm: must be between -300 dBm and 300 dBm]=])
 uavrelay_extreme_test(pathloss_exponent_14
   [=[sed 's/"pathloss_exponent": 2.4/"pathloss_exponent": 14/' "$1" > "$w/s.json"]=]
-  2 [=[channel\.pathloss_exponent: must be between 0 and 10]=])
+  2 [=[channel\.pathloss_exponent: must be at most 10,]=])
 
 # At the edges of the ranges: solved, a valid plan.
 uavrelay_extreme_test(noise_at_minus_300_dbm

@@ -82,6 +82,13 @@ void check_range(Checker& check, const std::string& path, double shown, double l
                       number_text(shown) + unit + " (the range of docs/FILES.md)");
 }
 
+// The upper end only, for a value whose lower end (> 0 or >= 0) is a rule of its own.
+void check_at_most(Checker& check, const std::string& path, double shown, double high, const std::string& unit) {
+  if (!std::isfinite(shown) || shown <= high) return;
+  check.add(path, "must be at most " + number_text(high) + unit + ", got " + number_text(shown) + unit +
+                      " (the range of docs/FILES.md)");
+}
+
 void check_position_range(Checker& check, const std::string& path, Vec2 p) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
   if (std::fabs(p.x) <= kMaxCoordinateM && std::fabs(p.y) <= kMaxCoordinateM) return;
@@ -97,25 +104,25 @@ void check_db_range(Checker& check, const std::string& path, double linear, bool
 }
 
 void check_ranges(Checker& check, const Scenario& s) {
-  check_range(check, "slot_s", s.slot_s, 0, kMaxSlotS, " s");
+  check_at_most(check, "slot_s", s.slot_s, kMaxSlotS, " s");
   check_position_range(check, "gateway_m", s.gateway_m);
   if (s.altitude_m > 0) check_range(check, "uav.altitude_m", s.altitude_m, kMinAltitudeM, kMaxAltitudeM, " m");
-  check_range(check, "uav.max_speed_mps", s.max_speed_mps, 0, kMaxSpeedMps, " m/s");
+  check_at_most(check, "uav.max_speed_mps", s.max_speed_mps, kMaxSpeedMps, " m/s");
   check_position_range(check, "uav.start_m", s.start_m);
   check_position_range(check, "uav.end_m", s.end_m);
   check_db_range(check, "uav.power_dbm", s.uav_power_w, true);
-  check_range(check, "uav.cache_mbit", s.cache_bits / 1e6, 0, kMaxCacheMbit, " Mbit");
-  check_range(check, "channel.bandwidth_hz", s.bandwidth_hz, 0, kMaxBandwidthHz, " Hz");
+  check_at_most(check, "uav.cache_mbit", s.cache_bits / 1e6, kMaxCacheMbit, " Mbit");
+  check_at_most(check, "channel.bandwidth_hz", s.bandwidth_hz, kMaxBandwidthHz, " Hz");
   check_db_range(check, "channel.noise_dbm", s.noise_w, true);
   check_db_range(check, "channel.ref_gain_db", s.ref_gain, false);
-  check_range(check, "channel.pathloss_exponent", s.pathloss_exponent, 0, kMaxPathlossExponent, "");
+  check_at_most(check, "channel.pathloss_exponent", s.pathloss_exponent, kMaxPathlossExponent, "");
   check_db_range(check, "channel.rsi_db", s.rsi, false);  // 0 (null) is allowed and has no dB
   check_db_range(check, "channel.rician_k_db", s.rician_k, false);
   for (std::size_t k = 0; k < s.devices.size() && k < static_cast<std::size_t>(kMaxDevices); ++k) {
     const Device& d = s.devices[k];
     const std::string path = "devices[" + std::to_string(k) + "]";
     check_position_range(check, path + ".position_m", d.position_m);
-    check_range(check, path + ".data_mbit", d.data_bits / 1e6, 0, kMaxDataMbit, " Mbit");
+    check_at_most(check, path + ".data_mbit", d.data_bits / 1e6, kMaxDataMbit, " Mbit");
     check_db_range(check, path + ".power_dbm", d.power_w, true);
   }
 }
