@@ -3,12 +3,14 @@
 // resources, and wired into solve (gap, status optimal).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 
 #include "bound/reach.hpp"
+#include "evaluate_fixtures.hpp"
 #include "test_support.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
@@ -20,6 +22,12 @@ namespace {
 using namespace uavrelay;
 using uavrelay::testing::default_scenario;
 using uavrelay::testing::make_device;
+
+bool violated_constraints_contain(const Evaluation& ev, const std::string& name) {
+  for (const auto& v : ev.violations)
+    if (v.constraint == name) return true;
+  return false;
+}
 
 // ---- The reachable region ----
 
@@ -443,6 +451,178 @@ TEST(Bound, MaxThroughputReportsItsThroughputGap) {
   EXPECT_GT(r.throughput_upper_bound_mbit, 0);
   EXPECT_NEAR(r.throughput_gap_mbit, r.throughput_upper_bound_mbit - r.evaluation.total_throughput_bits / 1e6, 1e-9);
   EXPECT_GE(r.throughput_gap_mbit, -1e-6);
+}
+
+// ---- Evaluator, rates and bound agree on negative entries ----
+
+// Two devices right under a hovering UAV (unit-rate channel: a full slot carries 2 Mbit): A
+// needs the whole band in both its uplink slots, B a share of 0.9e-3 more. No plan serves
+// both, so the bound is 1. Each of 1000 devices that no plan can serve (1e6 Mbit) holds an
+// uplink share of -0.999e-6 in those slots, within the per-entry range; signed, they would free
+// 0.999e-3 of the band for B.
+struct NegativeSharesCase {
+  Scenario scenario = uavrelay::testing::unit_rate_scenario(6);
+  Plan plan;
+  NegativeSharesCase() {
+    scenario.devices.push_back(uavrelay::testing::unit_device("A", 4.0, 1, 2));
+    scenario.devices.push_back(uavrelay::testing::unit_device("B", 0.0036, 1, 2));
+    for (int k = 0; k < 1000; ++k) scenario.devices.push_back(uavrelay::testing::unit_device("n" + std::to_string(k), 1e6, 1, 2));
+    plan = empty_plan(scenario, Duplex::FD);
+    for (int n : {1, 2}) {
+      uavrelay::testing::set_uplink(plan, 0, n, 1.0, 1.0);
+      uavrelay::testing::set_uplink(plan, 1, n, 0.9e-3, 1.0);
+      for (int k = 2; k < scenario.num_devices(); ++k) plan.devices[k].uplink_bandwidth[n - 1] = -0.999e-6;
+    }
+    for (int n = 3; n <= 6; ++n) {
+      uavrelay::testing::set_downlink(plan, 0, n, 0.5, 1.0);
+      uavrelay::testing::set_downlink(plan, 1, n, 0.01, 1.0);
+    }
+    plan.devices[0].served = plan.devices[1].served = true;
+  }
+};
+
+TEST(Bound, NegativeSharesWithinToleranceBuyNoDeviceAboveTheBound) {
+  const NegativeSharesCase c;
+  const BoundResult b = bound(c.scenario, Duplex::FD);
+  EXPECT_EQ(b.upper_bound, 1);
+  const Evaluation ev = evaluate(c.scenario, c.plan);
+  EXPECT_TRUE(!ev.valid || ev.served <= b.upper_bound) << evaluation_report(c.scenario, ev);
+  EXPECT_TRUE(violated_constraints_contain(ev, "uplink-bandwidth")) << evaluation_report(c.scenario, ev);
+  // Without the negative entries the plan is the same over-full band: refused the same way.
+  Plan clean = c.plan;
+  for (int k = 2; k < c.scenario.num_devices(); ++k) std::fill(clean.devices[k].uplink_bandwidth.begin(), clean.devices[k].uplink_bandwidth.end(), 0.0);
+  EXPECT_FALSE(evaluate(c.scenario, clean).valid);
+}
+
+TEST(Bound, CertifiedSolveOfTheNegativeSharesCaseStaysWithinTheBound) {
+  NegativeSharesCase c;
+  c.scenario.devices.resize(2);  // A and B: the solver has nothing to gain from the others
+  const BoundResult b = bound(c.scenario, Duplex::FD);
+  EXPECT_EQ(b.upper_bound, 1);
+  const SolveResult r = solve(c.scenario, Settings{});
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_TRUE(r.evaluation.valid);
+  EXPECT_LE(r.evaluation.served, b.upper_bound);
+  EXPECT_LE(r.evaluation.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit);
+}
+
+// ---- Bounds rounded outward ----
+
+// When every device's S_k fits, the throughput bound is sum_k S_k, and a plan delivering every
+// bit has the evaluator's total sum_k D_k[N] = the same sum taken in bits: the bound must not
+// be below it by the rounding of the two sums (it was, by ulps, in 144 of 800 Fig. 10 rows).
+TEST(Bound, ThroughputBoundIsNeverBelowTheSumOfAllDataInBits) {
+  int binding = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    GeneratorRequest req;
+    req.preset = "fig10";
+    req.seed = seed;
+    req.overrides = {{"area", "600"}};
+    const Scenario s = generate_scenario(req);
+    double all_bits = 0;
+    for (const Device& d : s.devices) all_bits += d.data_bits;
+    for (bool lp : {false, true}) {
+      BoundSettings settings;
+      settings.throughput = lp;
+      const BoundResult b = bound(s, Duplex::FD, settings);
+      EXPECT_GE(b.throughput_upper_bound_mbit, all_bits / 1e6) << "seed " << seed << " lp " << lp;
+      // The loosening is for rounding only: far below the evaluator's 1e-6.
+      if (b.throughput_upper_bound_mbit <= all_bits / 1e6 * (1 + 1e-8)) ++binding;
+    }
+  }
+  EXPECT_GT(binding, 0);  // the case in question occurs (sum_k S_k is the bound)
+  // And a solve that delivers every bit reports a gap >= 0 (Fig. 10, x 600, seed 2).
+  GeneratorRequest req;
+  req.preset = "fig10";
+  req.seed = 2;
+  req.overrides = {{"area", "600"}};
+  Settings settings;
+  settings.objective = Objective::MaxThroughput;
+  const SolveResult r = solve(generate_scenario(req), settings);
+  ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+  EXPECT_GE(r.throughput_gap_mbit, 0.0);
+}
+
+// ---- Capacities that underflow ----
+
+// Path-loss exponent 10: two devices under q_I, the UAV bound for the gateway 1450 m away (at
+// V delta = 50 m per slot it must leave at once). From slot 18 on the UAV is > 850 m from the
+// devices and the full-band SNR (< 1e-16) rounds log2(1 + SNR) to 0: their uplink windows
+// 1..28 hold slots of capacity exactly 0. Both devices are servable in the first slots.
+Scenario underflow_case() {
+  Scenario s = default_scenario(30);
+  s.altitude_m = 10;
+  s.max_speed_mps = 100;
+  s.start_m = {0, 0};
+  s.end_m = {1450, 0};
+  s.gateway_m = {1450, 0};
+  s.pathloss_exponent = 10;
+  s.ref_gain = db_to_linear(21.5);
+  s.devices.push_back(make_device("d1", {0, 0}, 1, 1, 28));
+  s.devices.push_back(make_device("d2", {5, 0}, 1, 1, 28));
+  return s;
+}
+
+TEST(Bound, ZeroCapacitySlotsKeepTheMilpUsable) {
+  const Scenario s = underflow_case();
+  // The premise: a slot of the window where the rate is exactly 0 from every reachable point.
+  const double far_d2 = s.altitude_m * s.altitude_m + 850.0 * 850.0;
+  ASSERT_EQ(0.0, link_rate_bps(1.0, s.bandwidth_hz,
+                               link_snr(std::exp(-kEulerGamma), s.ref_gain, s.devices[0].power_w * 1.1, far_d2,
+                                        s.pathloss_exponent, s.noise_w)));
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.method, "milp") << to_string(d);  // was "knapsack": CBC saw 1/0 and said infeasible
+    EXPECT_EQ(b.upper_bound, 2) << to_string(d);
+    EXPECT_EQ(b.throughput_method, "lp") << to_string(d);
+    EXPECT_GE(b.throughput_upper_bound_mbit, 2.0) << to_string(d);  // both deliver their 1 Mbit
+  }
+}
+
+// ---- The time limit holds at every size ----
+
+// A limit-holds test, not a speed test: the machine may be shared, so the wall-clock allowance
+// is the limit plus 5 s (the rule is 10 % plus a second). Before, K 5,000 at 1 s took 23-58 s.
+TEST(Bound, TimeLimitHoldsAtLargeSizes) {
+  struct Size { int devices, slots; double limit_s; };
+  for (const Size size : {Size{5000, 70, 1.0}, Size{20000, 1000, 1.5}}) {
+    GeneratorRequest req;
+    req.preset = "fig10";
+    req.seed = 1;
+    req.overrides = {{"K", std::to_string(size.devices)}, {"N", std::to_string(size.slots)}};
+    const Scenario s = generate_scenario(req);
+    BoundSettings settings;
+    settings.time_limit_s = size.limit_s;
+    const auto started = std::chrono::steady_clock::now();
+    const BoundResult b = bound(s, Duplex::FD, settings);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    EXPECT_LE(wall_s, size.limit_s + 5) << size.devices << " x " << size.slots << ": " << b.method;
+    EXPECT_LE(b.seconds, wall_s);
+    // Still a bound: whatever fallback it took, never below what the straight-line plan serves.
+    EXPECT_GE(b.upper_bound, 0);
+    EXPECT_LE(b.upper_bound, s.num_devices());
+    EXPECT_GT(b.throughput_upper_bound_mbit, 0);
+    EXPECT_FALSE(b.interrupted);
+  }
+}
+
+// The fallbacks keep the bound valid: a bound cut short by its limit is never below the
+// optimum the same MILP proves with time to spare (K 60, N 200, FD).
+TEST(Bound, AShortLimitFallsBackToAValidBound) {
+  GeneratorRequest req;
+  req.preset = "fig10";
+  req.seed = 3;
+  req.overrides = {{"K", "60"}, {"N", "200"}, {"area", "800"}};
+  const Scenario s = generate_scenario(req);
+  const BoundResult full = bound(s, Duplex::FD);
+  ASSERT_EQ(full.method, "milp");
+  for (double limit_s : {0.01, 0.2}) {
+    BoundSettings settings;
+    settings.time_limit_s = limit_s;
+    const BoundResult quick = bound(s, Duplex::FD, settings);
+    EXPECT_GE(quick.upper_bound, full.upper_bound) << limit_s << " s: " << quick.method;
+    EXPECT_GE(quick.throughput_upper_bound_mbit, full.throughput_upper_bound_mbit * (1 - 1e-6)) << limit_s;
+  }
 }
 
 TEST(Bound, SettingsKeyAndInvalidScenario) {
