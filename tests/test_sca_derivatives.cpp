@@ -11,6 +11,7 @@
 #include "sca/formulation.hpp"
 #include "sca/ipm_adapter.hpp"
 #include "sca/ipopt_adapter.hpp"
+#include "sca/subproblem_solver.hpp"
 #include "test_support.hpp"
 #include "uavrelay/plan.hpp"
 
@@ -258,7 +259,7 @@ TEST_P(SubproblemDerivatives, InteriorPointMatchesIpoptAndMeetsTheKktConditions)
   const ScaledProblem p = make_scaled_problem(s, v.duplex);
   const SubproblemSpec spec = variant_spec(v);
   ConvexSubproblem sub(p, spec, busy_point(p, s));
-  const SubproblemSolution ours = solve_subproblem_ipm(sub, ipm::IpmSettings{});
+  const SubproblemSolution ours = InteriorPointMethod(ipm::IpmSettings{}).solve(SubproblemRequest{sub}, Budget{});
   ASSERT_TRUE(ours.usable()) << ours.status;
   const SubproblemSolution ref = solve_subproblem(sub, IpoptOptions{});
   ASSERT_TRUE(ref.usable()) << ref.status;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 
 namespace uavrelay::sca {
 
@@ -74,59 +73,33 @@ SubproblemOutcome outcome_of(ipm::IpmStatus s) {
 
 }  // namespace
 
-SubproblemSolution solve_subproblem_ipm(const ConvexSubproblem& sub, const ipm::IpmSettings& settings,
-                                        int print_level) {
+void print_ipm_report(const SubproblemProgram& program, const ConvexSubproblem& sub, const ipm::IpmResult& r) {
+  std::fprintf(stderr, "ipm: n %d m %d kkt %d nnz %ld L %ld status %s (%s) analyze %.4f factor %.4f eval %.4f\n",
+               program.shape().num_variables, program.shape().num_rows, r.kkt_dimension, r.kkt_nonzeros,
+               r.factor_nonzeros, ipm::to_string(r.status), r.message.c_str(), r.analyze_s, r.factor_s, r.evaluate_s);
+  for (const auto& h : r.history)
+    std::fprintf(stderr, "  %3d obj %.8e pr %.2e du %.2e mu %.2e sig %.2e ap %.2e ad %.2e reg %.1e lin %.1e piv %d\n", h.iteration,
+                 h.objective, h.primal_residual, h.dual_residual, h.mu, h.sigma, h.step_primal, h.step_dual,
+                 h.regularization, h.linear_residual, h.regularized_pivots);
+  std::vector<int> idx(r.row_residuals.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  std::partial_sort(idx.begin(), idx.begin() + std::min<std::size_t>(8, idx.size()), idx.end(),
+                    [&](int a, int b) { return r.row_residuals[a] > r.row_residuals[b]; });
+  for (std::size_t i = 0; i < std::min<std::size_t>(8, idx.size()); ++i)
+    std::fprintf(stderr, "  worst row %s residual %.2e\n", sub.row_name(idx[i]).c_str(), r.row_residuals[idx[i]]);
+}
+
+SubproblemSolution ipm_solution(const ConvexSubproblem& sub, const ipm::IpmResult& r, bool retried) {
   SubproblemSolution out;
-  bool retried = false;
-  try {
-    const SubproblemProgram program(sub);
-    // First the fast path (Ipopt's barrier rule, full steps); a subproblem it does not solve
-    // is retried with a merit-function line search and a linear barrier decrease, which is
-    // slower but does not oscillate along the nearly flat directions of unserved devices.
-    ipm::IpmResult r = ipm::solve(program, sub.starting_point(), settings);
-    if (!(r.status == ipm::IpmStatus::Solved || r.status == ipm::IpmStatus::SolvedAcceptable) &&
-        r.status != ipm::IpmStatus::TimeLimit) {
-      ipm::IpmSettings careful = settings;
-      careful.merit_line_search = true;
-      careful.barrier_power = 1.0;
-      if (settings.max_wall_s > 0) careful.max_wall_s = std::max(0.01, settings.max_wall_s - r.seconds);
-      const int first_iterations = r.iterations;
-      const std::string first = ipm::to_string(r.status);
-      r = ipm::solve(program, sub.starting_point(), careful);
-      r.iterations += first_iterations;
-      r.message += " (retry with line search; first: " + first + ")";
-      retried = true;
-    }
-    if (print_level > 0) {
-      std::fprintf(stderr, "ipm: n %d m %d kkt %d nnz %ld L %ld status %s (%s) analyze %.4f factor %.4f eval %.4f\n",
-                   program.shape().num_variables, program.shape().num_rows, r.kkt_dimension, r.kkt_nonzeros,
-                   r.factor_nonzeros, ipm::to_string(r.status), r.message.c_str(), r.analyze_s, r.factor_s, r.evaluate_s);
-      for (const auto& h : r.history)
-        std::fprintf(stderr, "  %3d obj %.8e pr %.2e du %.2e mu %.2e sig %.2e ap %.2e ad %.2e reg %.1e lin %.1e piv %d\n", h.iteration,
-                     h.objective, h.primal_residual, h.dual_residual, h.mu, h.sigma, h.step_primal, h.step_dual,
-                     h.regularization, h.linear_residual, h.regularized_pivots);
-    }
-    if (print_level > 0) {
-      std::vector<int> idx(r.row_residuals.size());
-      for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
-      std::partial_sort(idx.begin(), idx.begin() + std::min<std::size_t>(8, idx.size()), idx.end(),
-                        [&](int a, int b) { return r.row_residuals[a] > r.row_residuals[b]; });
-      for (std::size_t i = 0; i < std::min<std::size_t>(8, idx.size()); ++i)
-        std::fprintf(stderr, "  worst row %s residual %.2e\n", sub.row_name(idx[i]).c_str(), r.row_residuals[idx[i]]);
-    }
-    out.outcome = outcome_of(r.status);
-    out.status = std::string("ipm:") + ipm::to_string(r.status) + (retried ? " (attempt 2)" : "");
-    out.iterations = r.iterations;
-    out.objective = sub.objective(r.x.data());  // with the constant of the linearized penalty
-    out.max_violation = r.max_violation;
-    out.solution.x = r.x;
-    out.solution.constraint_multipliers = r.row_multipliers;
-    out.solution.bound_lower_multipliers = r.lower_bound_multipliers;
-    out.solution.bound_upper_multipliers = r.upper_bound_multipliers;
-  } catch (const std::exception& e) {
-    out = SubproblemSolution{};
-    out.status = std::string("ipm: exception: ") + e.what();
-  }
+  out.outcome = outcome_of(r.status);
+  out.status = std::string("ipm:") + ipm::to_string(r.status) + (retried ? " (attempt 2)" : "");
+  out.iterations = r.iterations;
+  out.objective = sub.objective(r.x.data());  // with the constant of the linearized penalty
+  out.max_violation = r.max_violation;
+  out.solution.x = r.x;
+  out.solution.constraint_multipliers = r.row_multipliers;
+  out.solution.bound_lower_multipliers = r.lower_bound_multipliers;
+  out.solution.bound_upper_multipliers = r.upper_bound_multipliers;
   return out;
 }
 

@@ -1,16 +1,12 @@
-// Private: solves one ConvexSubproblem with the library's own interior-point method
-// (src/ipm/), the default backend. Same result type as the Ipopt adapter.
+// Private: one ConvexSubproblem as a program of the library's own interior-point method
+// (src/ipm/), the default backend, and its result in the type the Ipopt adapter returns. The
+// attempts and retries: subproblem_solver.cpp.
 #pragma once
 
 #include "ipm/interior_point.hpp"
 #include "sca/subproblem_solution.hpp"
 
 namespace uavrelay::sca {
-
-// print_level 1 prints the interior-point history and the rows with the largest residual to
-// stderr (for diagnosing a subproblem).
-SubproblemSolution solve_subproblem_ipm(const ConvexSubproblem& subproblem, const ipm::IpmSettings& settings,
-                                        int print_level = 0);
 
 // The subproblem as an ipm::ConvexProgram (exposed for the KKT and derivative tests).
 class SubproblemProgram : public ipm::ConvexProgram {
@@ -26,5 +22,12 @@ class SubproblemProgram : public ipm::ConvexProgram {
   SparseStructure jac_, hess_;
   ipm::ProgramShape shape_;
 };
+
+// An interior-point result as a SubproblemSolution (`retried`: by the second attempt).
+SubproblemSolution ipm_solution(const ConvexSubproblem& subproblem, const ipm::IpmResult& result, bool retried);
+// The interior-point history and the rows with the largest residual, to stderr (for
+// diagnosing a subproblem).
+void print_ipm_report(const SubproblemProgram& program, const ConvexSubproblem& subproblem,
+                      const ipm::IpmResult& result);
 
 }  // namespace uavrelay::sca

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <sstream>
 
 #include "sca/floor.hpp"
 #include "sca/formulation.hpp"
-#include "sca/ipm_adapter.hpp"
-#include "sca/ipopt_adapter.hpp"
+#include "sca/subproblem_solver.hpp"
 #include "sca/link_assignment.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/channel.hpp"
@@ -42,8 +42,9 @@ class Engine {
  public:
   Engine(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
          const std::atomic<bool>* stop)
-      : scenario_(scenario), settings_(settings), progress_(progress), stop_(stop),
-        problem_(make_scaled_problem(scenario, settings.duplex)) {
+      : scenario_(scenario), settings_(settings), progress_(progress),
+        problem_(make_scaled_problem(scenario, settings.duplex)), solver_(make_subproblem_solver(settings)),
+        budget_(settings.time_limit_s, stop), phase_budget_(budget_) {
     for (int k = 0; k < problem_.num_devices; ++k)
       servable_.push_back(problem_.windows[k].uplink_length() > 0 && problem_.windows[k].downlink_length() > 0);
   }
@@ -52,17 +53,15 @@ class Engine {
   const std::vector<bool>& servable() const { return servable_; }
   std::vector<IterationRecord>& history() { return history_; }
   int ipopt_iterations() const { return ipopt_iterations_; }
-  double elapsed() const { return clock_.seconds(); }
-  // The time limit is shared out between phases (see solve()): each phase stops at its own
-  // deadline, a fraction of the limit, so that certification always has time left.
-  void set_deadline_fraction(double fraction) { deadline_fraction_ = fraction; }
-  double deadline() const { return settings_.time_limit_s * deadline_fraction_; }
+  double elapsed() const { return budget_.elapsed(); }
+  // The time limit is shared out between phases (budget.hpp, time_share): each phase stops at
+  // its own deadline, a fraction of the limit, so that certification always has time left.
+  void set_phase_share(double fraction) { phase_budget_ = budget_.child(fraction); }
+  const Budget& budget() const { return budget_; }
   // A stop request (solve()'s `stop`) ends the solve the way the time limit does.
-  bool stop_requested() const { return stop_ != nullptr && stop_->load(std::memory_order_relaxed); }
+  bool stop_requested() const { return budget_.stop_requested(); }
   std::string stop_reason() const { return stop_requested() ? "stop requested" : "time limit reached"; }
-  bool out_of_time() const {
-    return (settings_.time_limit_s > 0 && elapsed() >= deadline()) || stop_requested();
-  }
+  bool out_of_time() const { return phase_budget_.expired(); }
   // The upper bound on the served count (-1 = none): max-served stops once a binary point
   // reaches it, since no plan serves more.
   void set_served_target(int target) { served_target_ = target; }
@@ -209,13 +208,6 @@ class Engine {
     SubproblemSolution solution;
   };
 
-  // A subproblem stopped by its iteration or time budget at a feasible point (violation
-  // <= 1e-6): any feasible point of the inner approximation is feasible for the true problem.
-  static bool is_feasible_stop(const SubproblemSolution& s) {
-    return (s.outcome == SubproblemOutcome::IterationLimit || s.outcome == SubproblemOutcome::TimeLimit) &&
-           !s.solution.x.empty() && s.max_violation <= 1e-6;
-  }
-
   // Max-throughput subproblems (the throughput phase and its certification) whose feasible
   // interior-point stops below the expansion point are re-solved by Ipopt.
   bool rescues_worse_stops(const SubproblemSpec& spec) const {
@@ -241,82 +233,15 @@ class Engine {
     // Approximate: build the convex subproblem around the point.
     ConvexSubproblem subproblem(problem_, spec, point);
     rec.approximate_s = watch.seconds();
-    // Solve.
-    IpoptOptions options;
-    options.tolerance = settings_.ipopt_tolerance;
-    options.max_iterations = settings_.ipopt_max_iterations;
-    options.print_level = settings_.ipopt_print_level;
-    options.warm_start = settings_.warm_start;
-    options.mu_strategy = settings_.ipopt_mu_strategy;
-    options.bound_push = settings_.ipopt_bound_push;
-    options.max_hessian_perturbation = settings_.ipopt_max_hessian_perturbation;
-    options.extra_options = settings_.ipopt_options;
-    options.convexified_hessian = settings_.convexified_hessian;
-    // Each attempt gets what is left of the phase's deadline.
-    auto solve_within_deadline = [&](IpoptOptions attempt_options, const PrimalDual* start) {
-      if (settings_.time_limit_s > 0) attempt_options.max_cpu_s = std::max(0.01, deadline() - elapsed());
-      return solve_subproblem(subproblem, attempt_options, start);
+    // Solve: the backend policy is the solver's (subproblem_solver.cpp).
+    SubproblemRequest request{subproblem};
+    request.warm = warm;
+    request.rescue_worse_stops = rescues_worse_stops(spec);
+    request.worse_than_expansion = [&](const SubproblemSolution& stop) {
+      return worse_than_expansion(subproblem, spec, point, stop);
     };
-    const bool warm_fits = warm != nullptr && static_cast<int>(warm->x.size()) == subproblem.num_variables();
     Step step;
-    bool ipm_feasible = false, no_fallback = false;
-    if (settings_.backend == Backend::InteriorPoint) {
-      ipm::IpmSettings ipm_settings;
-      ipm_settings.tolerance = settings_.ipm_tolerance;
-      ipm_settings.max_iterations = settings_.ipm_max_iterations;
-      if (settings_.time_limit_s > 0) ipm_settings.max_wall_s = std::max(0.01, deadline() - elapsed());
-      step.solution = solve_subproblem_ipm(subproblem, ipm_settings, settings_.ipm_print_level);
-      // A subproblem the interior-point method cannot solve goes to Ipopt (below), unless its
-      // last point is feasible (used as a feasible stop, below): at K 60 and more one Ipopt
-      // subproblem costs minutes.
-      ipm_feasible = is_feasible_stop(step.solution);
-      no_fallback = subproblem.num_variables() > settings_.ipopt_fallback_max_variables;
-      if (!step.solution.usable() && !ipm_feasible && !no_fallback && !out_of_time()) {
-        const SubproblemSolution first = step.solution;
-        step.solution = solve_within_deadline(options, nullptr);
-        step.solution.iterations += first.iterations;
-        step.solution.status += " (after " + first.status + ")";
-      } else if (ipm_feasible && !no_fallback && !out_of_time() && rescues_worse_stops(spec) &&
-                 worse_than_expansion(subproblem, spec, point, step.solution)) {
-        // A stop below its own expansion point (which is feasible for the subproblem) is no
-        // step: the interior-point method stalled near a whole-slot point (docs/ALGORITHM.md,
-        // "Stalled subproblems"). Ipopt re-solves it; the better of the two is kept.
-        SubproblemSolution again = solve_within_deadline(options, nullptr);
-        again.iterations += step.solution.iterations;
-        if (again.usable() || (is_feasible_stop(again) && !worse_than_expansion(subproblem, spec, point, again))) {
-          again.status += " (after " + step.solution.status + ", below its expansion point)";
-          step.solution = std::move(again);
-        } else {
-          step.solution.iterations = again.iterations;
-        }
-      }
-    } else {
-      step.solution = solve_within_deadline(options, warm_fits ? warm : nullptr);
-    }
-    if (!step.solution.usable() && !ipm_feasible && !no_fallback && !out_of_time()) {
-      // Ipopt fails on a few subproblems (Restoration_Failed after an emergency step,
-      // docs/ALGORITHM.md). Retry 1: the other barrier strategy and Ipopt's default bound
-      // push. Retry 2: also Ipopt's unbounded inertia correction, which is slow (up to 1 s per
-      // Ipopt iteration at K 40) but sure, so it gets at most 300 Ipopt iterations.
-      IpoptOptions retry = options;
-      retry.mu_strategy = options.mu_strategy == "monotone" ? "adaptive" : "monotone";
-      retry.bound_push = 1e-2;
-      retry.warm_start = false;
-      IpoptOptions last_resort = retry;
-      last_resort.max_hessian_perturbation = 1e20;
-      last_resort.max_iterations = std::min(options.max_iterations, 300);
-      const std::string first_status = step.solution.status;
-      int attempt = 1;
-      for (const IpoptOptions& again : {retry, last_resort}) {
-        if (step.solution.usable() || out_of_time()) break;
-        ++attempt;
-        SubproblemSolution next = solve_within_deadline(again, nullptr);
-        next.iterations += step.solution.iterations;
-        if (next.usable() || next.max_violation < step.solution.max_violation) step.solution = std::move(next);
-        else step.solution.iterations = next.iterations;
-      }
-      step.solution.status += " (attempt " + std::to_string(attempt) + "; first: " + first_status + ")";
-    }
+    step.solution = solver_->solve(request, phase_budget_);
     rec.solve_s = watch.seconds() - rec.approximate_s;
     rec.subproblem_status = step.solution.status;
     rec.ipopt_iterations = step.solution.iterations;
@@ -360,9 +285,10 @@ class Engine {
   // devices of `keep` must stay served. false: the LP gave nothing.
   bool assign_links(const SubproblemSpec& spec, const Iterate& point, const std::vector<bool>& keep,
                     Iterate& out) const {
-    const double left = settings_.time_limit_s > 0 ? deadline() - elapsed() : 10.0;
+    const double left = phase_budget_.limited() ? phase_budget_.time_left() : time_share::kLinkAssignmentCap_s;
     if (left <= 0) return false;
-    LinkAssignment assignment = sca::assign_links(problem_, spec, point, keep, std::min(10.0, left));
+    LinkAssignment assignment =
+        sca::assign_links(problem_, spec, point, keep, std::min(time_share::kLinkAssignmentCap_s, left));
     if (!assignment.ok) return false;
     out = tighten(std::move(assignment.point), spec);
     for (double& l : out.lambda)
@@ -444,13 +370,12 @@ class Engine {
   const Scenario& scenario_;
   const Settings& settings_;
   const ProgressCallback& progress_;
-  const std::atomic<bool>* stop_;
   ScaledProblem problem_;
+  std::unique_ptr<SubproblemSolver> solver_;  // the backend, its options translated once
+  Budget budget_, phase_budget_;              // the whole solve's, the current phase's
   std::vector<bool> servable_;
-  Stopwatch clock_;
   std::vector<IterationRecord> history_;
   int ipopt_iterations_ = 0;
-  double deadline_fraction_ = 1.0;
   int served_target_ = -1;
   double pending_assign_s_ = 0;
   bool pending_assigned_ = false;
@@ -874,9 +799,10 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
     // Time limit: the max-served SCA gets 60 % of it (40 % when max-throughput follows), its
     // certification the next 20 %, and the throughput phase and its certification the rest.
     const bool then_throughput = settings.objective == Objective::MaxThroughput;
-    engine.set_deadline_fraction(then_throughput ? 0.4 : 0.6);
+    engine.set_phase_share(then_throughput ? time_share::kMaxServedBeforeThroughput : time_share::kMaxServed);
     phase = max_served_loop(engine);
-    engine.set_deadline_fraction(then_throughput ? 0.6 : 1.0);
+    engine.set_phase_share(then_throughput ? time_share::kMaxServedCertificationBeforeThroughput
+                                           : time_share::kMaxServedCertification);
     served = certify(engine, phase.point, false, notes);
     keep_above_floor(scenario, settings, served, notes, engine.elapsed());
     if (!served.ok) {
@@ -931,9 +857,9 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
     finish(result, engine, engine.elapsed());
     return result;
   }
-  engine.set_deadline_fraction(0.85);
+  engine.set_phase_share(time_share::kThroughput);
   PhaseResult throughput = max_throughput_loop(engine, served.point, required);
-  engine.set_deadline_fraction(1.0);
+  engine.set_phase_share(time_share::kThroughputCertification);
   std::vector<bool> set = rounded_set(throughput.point, engine.servable());
   if (std::count(set.begin(), set.end(), true) < required) {
     set.assign(scenario.num_devices(), false);
