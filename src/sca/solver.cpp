@@ -730,10 +730,9 @@ std::vector<bool> rounded_set(const Iterate& x, const std::vector<bool>& active)
 // The guarantee of floor.hpp: a certified SCA plan that serves fewer than the straight-line
 // equal-share plan is replaced by it (the message says so); so is a failed certification.
 void keep_above_floor(const Scenario& scenario, const Settings& settings, Certified& served,
-                      std::ostringstream& notes, double elapsed_s) {
+                      std::ostringstream& notes, const Budget& budget) {
   // Within a time limit, the per-slot refinement gets what is left (the 1/K floor always runs).
-  const double left = settings.time_limit_s > 0 ? std::max(0.0, settings.time_limit_s - elapsed_s)
-                                                : std::numeric_limits<double>::infinity();
+  const double left = std::max(0.0, budget.child(time_share::kFloor).time_left());
   // fixed-resources (BFD2/BHD2) plans give every served device 1/K: only that rule is one.
   FloorPlan floor = straight_line_floor(scenario, settings.duplex, left, settings.method != Method::FixedResources);
   if (!floor.ok || (served.ok && floor.evaluation.served <= served.evaluation.served)) return;
@@ -796,15 +795,14 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
     phase.status = SolveStatus::Converged;
     phase.message = "started from the given plan";
   } else {
-    // Time limit: the max-served SCA gets 60 % of it (40 % when max-throughput follows), its
-    // certification the next 20 %, and the throughput phase and its certification the rest.
+    // Each phase within its share of the time limit (budget.hpp, time_share).
     const bool then_throughput = settings.objective == Objective::MaxThroughput;
     engine.set_phase_share(then_throughput ? time_share::kMaxServedBeforeThroughput : time_share::kMaxServed);
     phase = max_served_loop(engine);
     engine.set_phase_share(then_throughput ? time_share::kMaxServedCertificationBeforeThroughput
                                            : time_share::kMaxServedCertification);
     served = certify(engine, phase.point, false, notes);
-    keep_above_floor(scenario, settings, served, notes, engine.elapsed());
+    keep_above_floor(scenario, settings, served, notes, engine.budget());
     if (!served.ok) {
       result.status = SolveStatus::CertificationFailed;
       result.message = served.message + "; " + notes.str();
@@ -896,13 +894,15 @@ SolveResult solve(const Scenario& scenario, const Settings& settings, const Prog
   if (!settings.compute_bound || !settings.validate().empty())
     return solve_to_target(scenario, settings, progress, start, stop, -1);
   require_valid(scenario);
-  // The bound first: at most a fifth of the time limit, and its time counts against it.
+  // The bound first: its share of the time limit (budget.hpp), and its time counts against it.
   BoundSettings bound_settings;
-  if (settings.time_limit_s > 0) bound_settings.time_limit_s = std::min(bound_settings.time_limit_s, 0.2 * settings.time_limit_s);
+  if (settings.time_limit_s > 0)
+    bound_settings.time_limit_s = std::min(bound_settings.time_limit_s, time_share::kBound * settings.time_limit_s);
   bound_settings.throughput = settings.objective == Objective::MaxThroughput;
   const BoundResult upper = bound(scenario, settings.duplex, bound_settings);
   Settings rest = settings;
-  if (settings.time_limit_s > 0) rest.time_limit_s = std::max(1e-3, settings.time_limit_s - upper.seconds);
+  if (settings.time_limit_s > 0)
+    rest.time_limit_s = std::max(time_share::kAfterBoundMin_s, settings.time_limit_s - upper.seconds);
   SolveResult result = solve_to_target(scenario, rest, progress, start, stop, upper.upper_bound);
   result.upper_bound = upper.upper_bound;
   result.bound_method = upper.method;
