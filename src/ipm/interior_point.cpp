@@ -488,7 +488,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     // from the factor's operation count (at 5e8 flop/s, slower than this machine does it),
     // later ones from the slowest step so far.
     const double step_estimate = it == 0 ? 2.0 * ldl_.factor_flops() / 5e8 : slowest_step;
-    if (settings_.max_wall_s > 0 && seconds_since(started) + step_estimate > settings_.max_wall_s) {
+    if (settings_.time_limit_s > 0 && seconds_since(started) + step_estimate > settings_.time_limit_s) {
       result.history.push_back(rec);
       result.status = IpmStatus::TimeLimit;
       break;

@@ -25,7 +25,7 @@ struct IpmSettings {
   double tolerance = 1e-8;
   double feasibility_tolerance = 1e-8;
   int max_iterations = 200;
-  double max_wall_s = 0;  // 0 = no limit; checked before every Newton step
+  double time_limit_s = 0;  // wall-clock seconds, 0 = none; checked before every Newton step
   // Start: variables pushed this far inside their bounds (relative, as Ipopt's bound_push),
   // slacks at least this, and every complementarity product equal to initial_mu.
   double bound_push = 1e-2;

@@ -108,10 +108,10 @@ FloorPlan certify_claims(const Scenario& s, const Plan& base, std::vector<bool> 
 }
 
 FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Windows>& windows, ShareRule rule,
-                         double extra_seconds) {
+                         double time_left_s) {
   const auto started = std::chrono::steady_clock::now();
   auto out_of_time = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > extra_seconds;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > time_left_s;
   };
   const int K = s.num_devices();
   std::vector<bool> planned(K);
@@ -141,12 +141,12 @@ FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Win
 
 }  // namespace
 
-FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex, double extra_seconds, bool per_slot) {
+FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex, double time_left_s, bool per_slot) {
   std::vector<Windows> windows;
   for (int k = 0; k < scenario.num_devices(); ++k) windows.push_back(device_windows(scenario, k, duplex));
-  FloorPlan best = floor_for_rule(scenario, duplex, windows, ShareRule::OneOverK, extra_seconds);
+  FloorPlan best = floor_for_rule(scenario, duplex, windows, ShareRule::OneOverK, time_left_s);
   if (!per_slot) return best;
-  FloorPlan shared = floor_for_rule(scenario, duplex, windows, ShareRule::PerSlot, extra_seconds);
+  FloorPlan shared = floor_for_rule(scenario, duplex, windows, ShareRule::PerSlot, time_left_s);
   if (shared.ok && better(shared, best)) best = std::move(shared);
   return best;
 }

@@ -26,11 +26,11 @@ struct FloorPlan {
 // are dropped and the rest re-shared, greedily, until the evaluator certifies the claim set
 // (a cache overflow drops the largest served devices, 1, 2, 4, ...). O(K N log K)
 // evaluator work.
-// `extra_seconds` bounds the time spent on the per-slot rule beyond its first round (the
+// `time_left_s` bounds the time spent on the per-slot rule beyond its first round (the
 // 1/K rule, the guarantee, always runs in full: a few evaluations). `per_slot` false keeps to
 // the 1/K rule, whose plans are also plans of the fixed-resources benchmark (BFD2/BHD2).
 FloorPlan straight_line_floor(const Scenario& scenario, Duplex duplex,
-                              double extra_seconds = std::numeric_limits<double>::infinity(),
+                              double time_left_s = std::numeric_limits<double>::infinity(),
                               bool per_slot = true);
 
 }  // namespace uavrelay::sca

@@ -22,9 +22,9 @@ using Ipopt::Number;
 
 class SubproblemTnlp : public Ipopt::TNLP {
  public:
-  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double max_wall_s)
+  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double time_limit_s)
       : sub_(sub), warm_(warm), jac_(jacobian_structure(sub)), hess_(hessian_structure(sub)),
-        convexified_hessian_(convexified_hessian), max_wall_s_(max_wall_s) {
+        convexified_hessian_(convexified_hessian), time_limit_s_(time_limit_s) {
     sub_.bounds(xl_, xu_, gl_, gu_);
     // Which side of each row is its feasible one, once (eval_h reads it per Hessian entry).
     row_side_.resize(gl_.size(), RowSide::Other);
@@ -183,8 +183,8 @@ class SubproblemTnlp : public Ipopt::TNLP {
     result.iterations = iter;
     // Ipopt 3.11 limits CPU time only; on a loaded machine wall time runs ahead of it, so the
     // solve's wall-clock limit is enforced here (Ipopt then stops with User_Requested_Stop).
-    if (max_wall_s_ > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > max_wall_s_)
+    if (time_limit_s_ > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > time_limit_s_)
       return false;
     return true;
   }
@@ -214,7 +214,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
   enum class RowSide : signed char { Other, UpperOnly, LowerOnly };
   std::vector<RowSide> row_side_;
   bool convexified_hessian_ = true;
-  double max_wall_s_ = 0;
+  double time_limit_s_ = 0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::vector<double> xl_, xu_, gl_, gu_;
 };
@@ -263,7 +263,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
                                     const PrimalDual* warm) {
   SubproblemSolution failed;
   try {
-    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.max_cpu_s);
+    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.time_limit_s);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(false);
     auto& opt = *app->Options();
@@ -272,7 +272,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
     opt.SetNumericValue("tol", options.tolerance);
     opt.SetNumericValue("constr_viol_tol", options.tolerance);
     opt.SetIntegerValue("max_iter", options.max_iterations);
-    if (options.max_cpu_s > 0) opt.SetNumericValue("max_cpu_time", options.max_cpu_s);
+    if (options.time_limit_s > 0) opt.SetNumericValue("max_cpu_time", options.time_limit_s);
     opt.SetStringValue("hessian_approximation", "exact");
     opt.SetStringValue("linear_solver", "mumps");
     opt.SetStringValue("mu_strategy", options.mu_strategy);

@@ -13,7 +13,7 @@ namespace uavrelay::sca {
 struct IpoptOptions {
   double tolerance = 1e-7;
   int max_iterations = 1000;
-  double max_cpu_s = 0;  // 0 = no limit; also enforced as wall-clock seconds
+  double time_limit_s = 0;  // wall-clock seconds, 0 = none (Ipopt's max_cpu_time and a check per iteration)
   int print_level = 0;
   bool warm_start = false;
   std::string mu_strategy = "monotone";

@@ -44,7 +44,7 @@ std::unique_ptr<SubproblemSolver> make_subproblem_solver(const Settings& setting
 
 SubproblemSolution InteriorPointMethod::solve(const SubproblemRequest& request, const Budget& budget) const {
   ipm::IpmSettings settings = settings_;
-  settings.max_wall_s = budget.leaf_time_limit();
+  settings.time_limit_s = budget.leaf_time_limit();
   return solve(request.subproblem, settings);
 }
 
@@ -61,7 +61,7 @@ SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const
       ipm::IpmSettings careful = settings;
       careful.merit_line_search = true;
       careful.barrier_power = 1.0;
-      if (settings.max_wall_s > 0) careful.max_wall_s = std::max(time_share::kLeafMin_s, settings.max_wall_s - r.seconds);
+      if (settings.time_limit_s > 0) careful.time_limit_s = std::max(time_share::kLeafMin_s, settings.time_limit_s - r.seconds);
       const int first_iterations = r.iterations;
       const std::string first = ipm::to_string(r.status);
       r = ipm::solve(program, sub.starting_point(), careful);
@@ -82,7 +82,7 @@ SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const
 
 SubproblemSolution IpoptMethod::solve(const SubproblemRequest& request, const Budget& budget) const {
   IpoptOptions options = options_;
-  if (budget.limited()) options.max_cpu_s = budget.leaf_time_limit();
+  if (budget.limited()) options.time_limit_s = budget.leaf_time_limit();
   const bool warm_fits = request.warm != nullptr &&
                          static_cast<int>(request.warm->x.size()) == request.subproblem.num_variables();
   return solve_subproblem(request.subproblem, options, warm_fits ? request.warm : nullptr);
