@@ -37,95 +37,46 @@ void finish(SolveResult& result, Engine& engine, double seconds) {
   result.plan.summary.iterations = result.sca_iterations;
 }
 
-// solve() without the bound: the outer loops and certification, stopping max-served early at
-// `served_target` (-1 = none).
-SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
-                            const Plan* start, const std::atomic<bool>* stop, int served_target) {
-  SolveResult result;
-  require_valid(settings);  // bad input of any kind: InputError (solve.hpp)
-  require_valid(scenario);
-  Engine engine(scenario, settings, progress, stop);
-  engine.set_served_target(settings.objective == Objective::MaxServed ? served_target : -1);
-  std::ostringstream notes;
-
-  // ---- max-served (Algorithm 1 / 2), or the start of max-throughput ----
+// The start of max-throughput given by the caller, checked by the evaluator.
+Certified given_start(Engine& engine, const Plan& start, PhaseResult& phase) {
+  const Scenario& scenario = engine.scenario();
   Certified served;
-  PhaseResult phase;
-  if (settings.objective == Objective::MaxThroughput && start != nullptr) {
-    check_plan_shape(scenario, *start);
-    served.evaluation = evaluate(scenario, *start);
-    if (!served.evaluation.valid)
-      throw InputError({{"start", "the start plan does not pass the evaluator: " +
-                                      (served.evaluation.violations.empty() ? std::string("?")
-                                                                            : served.evaluation.violations.front().message)}});
-    served.ok = true;
-    served.plan = *start;
-    served.point = engine.point_from_plan(*start);
-    phase.status = SolveStatus::Converged;
-    phase.message = "started from the given plan";
-  } else {
-    // Each phase within its share of the time limit (budget.hpp, time_share).
-    const bool then_throughput = settings.objective == Objective::MaxThroughput;
-    engine.set_phase_share(then_throughput ? time_share::kMaxServedBeforeThroughput : time_share::kMaxServed);
-    phase = max_served_loop(engine);
-    engine.set_phase_share(then_throughput ? time_share::kMaxServedCertificationBeforeThroughput
-                                           : time_share::kMaxServedCertification);
-    served = certify(engine, phase.point, false, notes);
-    keep_above_floor(scenario, settings, served, notes, engine.budget());
-    if (!served.ok) {
-      result.status = SolveStatus::CertificationFailed;
-      result.message = served.message + "; " + notes.str();
-      finish(result, engine, engine.elapsed());
-      return result;
-    }
-    served.point = engine.point_from_plan(served.plan);
-  }
+  check_plan_shape(scenario, start);
+  served.evaluation = evaluate(scenario, start);
+  if (!served.evaluation.valid)
+    throw InputError({{"start", "the start plan does not pass the evaluator: " +
+                                    (served.evaluation.violations.empty() ? std::string("?")
+                                                                          : served.evaluation.violations.front().message)}});
+  served.ok = true;
+  served.plan = start;
+  served.point = engine.point_from_plan(start);
+  phase.status = SolveStatus::Converged;
+  phase.message = "started from the given plan";
+  return served;
+}
 
-  if (settings.objective == Objective::MaxServed) {
-    result.status = phase.status;
-    result.message = phase.message + "; certified " + std::to_string(served.evaluation.served) + " served" +
-                     (notes.str().empty() ? "" : "; " + notes.str());
-    result.plan = std::move(served.plan);
-    result.evaluation = std::move(served.evaluation);
-    result.min_served = result.evaluation.served;
-    finish(result, engine, engine.elapsed());
-    return result;
-  }
+// Algorithm 1 / 2 and its certification, never below the straight-line floor; each part within
+// its share of the time limit (budget.hpp, time_share).
+Certified max_served_stage(Engine& engine, std::ostringstream& notes, PhaseResult& phase) {
+  const Settings& settings = engine.settings();
+  const bool then_throughput = settings.objective == Objective::MaxThroughput;
+  engine.set_phase_share(then_throughput ? time_share::kMaxServedBeforeThroughput : time_share::kMaxServed);
+  phase = max_served_loop(engine);
+  engine.set_phase_share(then_throughput ? time_share::kMaxServedCertificationBeforeThroughput
+                                         : time_share::kMaxServedCertification);
+  Certified served = certify(engine, phase.point, false, notes);
+  keep_above_floor(engine.scenario(), settings, served, notes, engine.budget());
+  if (served.ok) served.point = engine.point_from_plan(served.plan);
+  return served;
+}
 
-  // ---- max-throughput (Algorithm 3 / 4) ----
-  const int found = served.evaluation.served;
-  int required = settings.min_served >= 0 ? settings.min_served : found;
-  result.start_total_throughput_mbit = served.evaluation.total_throughput_bits / 1e6;
-  if (required > found) {
-    std::ostringstream msg;
-    msg << "cannot serve " << required << " devices"
-        << (required > scenario.num_devices() ? " (the scenario has only " + std::to_string(scenario.num_devices()) + ")" : "")
-        << "; the best found serves " << found;
-    if (!settings.allow_fewer) {
-      result.status = SolveStatus::TooFewServed;
-      result.message = msg.str();
-      result.min_served = required;
-      finish(result, engine, engine.elapsed());
-      return result;
-    }
-    notes << msg.str() << " (allow_fewer: planning for " << found << "); ";
-    required = found;
-  }
-  result.min_served = required;
-  double all_data_bits = 0;
-  for (const Device& d : scenario.devices) all_data_bits += d.data_bits;
-  if (served.evaluation.total_throughput_bits >= all_data_bits * (1.0 - 1e-9)) {
-    // Every bit of every device already arrives: no plan can deliver more.
-    result.status = phase.status;
-    result.message = phase.message + "; the max-served start already delivers all data of every device";
-    result.plan = std::move(served.plan);
-    result.plan.objective = Objective::MaxThroughput;
-    result.evaluation = evaluate(scenario, result.plan);
-    finish(result, engine, engine.elapsed());
-    return result;
-  }
+// Algorithm 3 / 4 from the certified max-served plan, and its certification; the start is kept
+// when the throughput plan is not better.
+Certified max_throughput_stage(Engine& engine, const Certified& served, int required, std::ostringstream& notes,
+                               PhaseResult& throughput) {
+  const Scenario& scenario = engine.scenario();
   engine.set_phase_share(time_share::kThroughput);
-  PhaseResult throughput = max_throughput_loop(engine, served.point, required);
+  throughput = max_throughput_loop(engine, served.point, required);
   engine.set_phase_share(time_share::kThroughputCertification);
   std::vector<bool> set = rounded_set(throughput.point, engine.servable());
   if (std::count(set.begin(), set.end(), true) < required) {
@@ -141,14 +92,85 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
   }
   best.plan.objective = Objective::MaxThroughput;
   best.evaluation = evaluate(scenario, best.plan);
-  result.status = throughput.status;
-  result.message = throughput.message + "; " + std::to_string(best.evaluation.served) + " served (at least " +
-                   std::to_string(required) + "), total " +
-                   std::to_string(best.evaluation.total_throughput_bits / 1e6) + " Mbit (start " +
-                   std::to_string(result.start_total_throughput_mbit) + ")" +
-                   (notes.str().empty() ? "" : "; " + notes.str());
-  result.plan = std::move(best.plan);
-  result.evaluation = std::move(best.evaluation);
+  return best;
+}
+
+// The served count max-throughput must keep: Settings::min_served, else the count found; -1
+// when it cannot be met (the result says why), unless allow_fewer.
+int required_served(const Scenario& scenario, const Settings& settings, int found, std::ostringstream& notes,
+                    SolveResult& result) {
+  const int required = settings.min_served >= 0 ? settings.min_served : found;
+  if (required <= found) return required;
+  std::ostringstream msg;
+  msg << "cannot serve " << required << " devices"
+      << (required > scenario.num_devices() ? " (the scenario has only " + std::to_string(scenario.num_devices()) + ")" : "")
+      << "; the best found serves " << found;
+  if (!settings.allow_fewer) {
+    result.status = SolveStatus::TooFewServed;
+    result.message = msg.str();
+    result.min_served = required;
+    return -1;
+  }
+  notes << msg.str() << " (allow_fewer: planning for " << found << "); ";
+  return found;
+}
+
+std::string with_notes(const std::string& message, const std::ostringstream& notes) {
+  return message + (notes.str().empty() ? "" : "; " + notes.str());
+}
+
+// solve() without the bound, on valid input: the outer loops and certification, stopping
+// max-served early at `served_target` (-1 = none).
+SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
+                            const Plan* start, const std::atomic<bool>* stop, int served_target) {
+  SolveResult result;
+  Engine engine(scenario, settings, progress, stop);
+  engine.set_served_target(settings.objective == Objective::MaxServed ? served_target : -1);
+  std::ostringstream notes;
+
+  // ---- max-served (Algorithm 1 / 2), or the given start of max-throughput ----
+  PhaseResult phase;
+  const bool given = settings.objective == Objective::MaxThroughput && start != nullptr;
+  Certified served = given ? given_start(engine, *start, phase) : max_served_stage(engine, notes, phase);
+  if (!served.ok) {
+    result.status = SolveStatus::CertificationFailed;
+    result.message = served.message + "; " + notes.str();
+  } else if (settings.objective == Objective::MaxServed) {
+    result.status = phase.status;
+    result.message = with_notes(phase.message + "; certified " + std::to_string(served.evaluation.served) + " served", notes);
+    result.plan = std::move(served.plan);
+    result.evaluation = std::move(served.evaluation);
+    result.min_served = result.evaluation.served;
+  } else {
+    // ---- max-throughput (Algorithm 3 / 4) ----
+    result.start_total_throughput_mbit = served.evaluation.total_throughput_bits / 1e6;
+    const int required = required_served(scenario, settings, served.evaluation.served, notes, result);
+    double all_data_bits = 0;
+    for (const Device& d : scenario.devices) all_data_bits += d.data_bits;
+    if (required < 0) {
+      // TooFewServed: result says why.
+    } else if (served.evaluation.total_throughput_bits >= all_data_bits * (1.0 - 1e-9)) {
+      // Every bit of every device already arrives: no plan can deliver more.
+      result.min_served = required;
+      result.status = phase.status;
+      result.message = phase.message + "; the max-served start already delivers all data of every device";
+      result.plan = std::move(served.plan);
+      result.plan.objective = Objective::MaxThroughput;
+      result.evaluation = evaluate(scenario, result.plan);
+    } else {
+      result.min_served = required;
+      PhaseResult throughput;
+      Certified best = max_throughput_stage(engine, served, required, notes, throughput);
+      result.status = throughput.status;
+      result.message = with_notes(throughput.message + "; " + std::to_string(best.evaluation.served) +
+                                      " served (at least " + std::to_string(required) + "), total " +
+                                      std::to_string(best.evaluation.total_throughput_bits / 1e6) + " Mbit (start " +
+                                      std::to_string(result.start_total_throughput_mbit) + ")",
+                                  notes);
+      result.plan = std::move(best.plan);
+      result.evaluation = std::move(best.evaluation);
+    }
+  }
   finish(result, engine, engine.elapsed());
   return result;
 }
@@ -160,9 +182,10 @@ constexpr double kThroughputOptimalTolerance = 1e-5;
 
 SolveResult solve(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
                   const Plan* start, const std::atomic<bool>* stop) {
-  if (!settings.compute_bound || !settings.validate().empty())
-    return solve_to_target(scenario, settings, progress, start, stop, -1);
+  // Bad input of any kind: InputError (solve.hpp), checked once here.
+  require_valid(settings);
   require_valid(scenario);
+  if (!settings.compute_bound) return solve_to_target(scenario, settings, progress, start, stop, -1);
   // The bound first: its share of the time limit (budget.hpp), and its time counts against it.
   BoundSettings bound_settings;
   if (settings.time_limit_s > 0)
