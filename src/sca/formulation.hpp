@@ -19,6 +19,9 @@
 
 namespace uavrelay::sca {
 
+// "No bound" in a subproblem's variable and row bounds (above Ipopt's nlp_upper_bound_inf, 1e19).
+constexpr double kNoBound = 2e19;
+
 // Problem data in scaled units, computed once per solve.
 struct ScaledProblem {
   int num_devices = 0, num_slots = 0;
@@ -160,7 +163,18 @@ class ConvexSubproblem {
   void device_data_rows(const double* x, RowWriter& w) const;
   void cache_rows(const double* x, RowWriter& w) const;
   void min_served_row(const double* x, RowWriter& w) const;
+  // The box of the implied bounds (spec_.implied_bounds), and the variables' layout in parts.
+  struct LayoutBox {
+    bool implied = false;
+    Vec2 low, high;
+    double half_alpha = 1;
+    double zeta_max(Vec2 node) const;  // the largest zeta of a link to `node` from the box
+  };
+  LayoutBox layout_box(const Iterate& point) const;
   void build_layout(const Iterate& point);
+  void layout_trajectory(const Iterate& point, const LayoutBox& box);
+  void layout_links(const Iterate& point, const LayoutBox& box);
+  void layout_served(const Iterate& point);
   void build_objective();
 
   const ScaledProblem& problem_;
