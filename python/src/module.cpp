@@ -389,10 +389,10 @@ void translate_input_error(std::exception_ptr p) {
 
 }  // namespace
 
-PYBIND11_MODULE(_uavrelay, m) {
-  m.doc() = "uavrelay: UAV relay mission planning for emergency IoT networks (docs/PYTHON.md)";
-  m.attr("__version__") = UAVRELAY_VERSION;
+namespace {
 
+// InputError and IoError, and the translation of the library's exceptions into them.
+void bind_errors(py::module_& m) {
   input_error_type = PyErr_NewExceptionWithDoc(
       "uavrelay.InputError",
       "Bad input (a file, a field, an option). str(error) is the command line's message, one "
@@ -404,7 +404,10 @@ PYBIND11_MODULE(_uavrelay, m) {
                                             PyExc_OSError, nullptr);
   m.add_object("IoError", py::handle(io_error_type));
   py::register_exception_translator(&translate_input_error);
+}
 
+// Scenario, Devices, read_scenario, generate and the key lists.
+void bind_scenario(py::module_& m) {
   // ---- Scenario ----
   py::class_<DeviceTable>(m, "Devices", "The devices of a scenario as columns (K devices).")
       .def_readonly("ids", &DeviceTable::ids, "device ids, list of K str")
@@ -464,7 +467,10 @@ PYBIND11_MODULE(_uavrelay, m) {
     for (const SettingInfo& info : settings_table()) names.push_back(info.name);
     return names;
   }, "The solver settings accepted by solve(settings={...}), in table order");
+}
 
+// Plan, read_plan, equal_share_plan.
+void bind_plan(py::module_& m) {
   // ---- Plan ----
   py::class_<Plan>(m, "Plan", "A plan: trajectory, bandwidth and power of every link in every slot")
       .def_static("from_json", &plan_from_json_text, py::arg("text"), "Parses a uavrelay-plan/1 JSON text")
@@ -524,15 +530,20 @@ PYBIND11_MODULE(_uavrelay, m) {
     return equal_share_plan(s, duplex_from_string(duplex));
   }, py::arg("scenario"), py::arg("duplex") = "fd",
         "The equal shares of MODEL.md on the straight line; every device claimed unserved");
+}
 
+// evaluate, evaluation_report.
+void bind_evaluate(py::module_& m) {
   // ---- Evaluate ----
   m.def("evaluate", [](const Scenario& s, const Plan& p) { return json_loads(evaluation_to_json_text(evaluate(s, p))); },
         py::arg("scenario"), py::arg("plan"), "The evaluator's verdict: the dict of `uavrelay evaluate --json`");
   m.def("evaluation_report", [](const Scenario& s, const Plan& p) { return evaluation_report(s, evaluate(s, p)); },
         py::arg("scenario"), py::arg("plan"), "The evaluator's text report (`uavrelay evaluate`)");
+}
 
+// SolveResult and solve.
+void bind_solve(py::module_& m) {
   // ---- Solve ----
-  // No upper bound is exposed: SolveResult has no such field yet (docs/PYTHON.md).
   py::class_<SolveResult>(m, "SolveResult", "The outcome of solve()")
       .def_property_readonly("status", [](const SolveResult& r) { return to_string(r.status); },
                              "the CLI's status word: converged, iteration-limit, time-limit, ...")
@@ -573,10 +584,26 @@ PYBIND11_MODULE(_uavrelay, m) {
         py::arg("min_served") = py::none(), py::arg("allow_fewer") = false, py::arg("settings") = py::none(),
         py::arg("start") = nullptr, py::arg("progress") = py::none(),
         "Plans a mission (`uavrelay solve`); releases the GIL, Ctrl-C interrupts it");
+}
 
+// simulate.
+void bind_simulate(py::module_& m) {
   // ---- Simulate ----
   m.def("simulate", &py_simulate, py::arg("scenario"), py::arg("plan"), py::kw_only(), py::arg("trials") = 10000,
         py::arg("seed") = 1, py::arg("rician_k") = py::none(), py::arg("rician_k_db") = py::none(),
         py::arg("loop_fading") = "none", py::arg("threads") = 0,
         "Monte Carlo fading simulation (`uavrelay simulate --json`), per-device arrays as numpy");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_uavrelay, m) {
+  m.doc() = "uavrelay: UAV relay mission planning for emergency IoT networks (docs/PYTHON.md)";
+  m.attr("__version__") = UAVRELAY_VERSION;
+  bind_errors(m);
+  bind_scenario(m);
+  bind_plan(m);
+  bind_evaluate(m);
+  bind_solve(m);
+  bind_simulate(m);
 }
