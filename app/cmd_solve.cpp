@@ -60,18 +60,19 @@ int run_solve(const SolveOptions& o) {
   }
   if (o.scenario_path.empty()) throw InputError({{"scenario", std::string("required: the scenario file to plan for")}});
   const Scenario scenario = read_scenario(o.scenario_path);
-  Settings settings;
-  settings.duplex = duplex_from_string(o.duplex);
-  settings.objective = objective_from_string(o.objective);
-  settings.method = method_from_string(o.method);
-  settings.min_served = o.min_served;
-  settings.allow_fewer = o.allow_fewer;
-  settings.time_limit_s = o.time_limit_s;
+  SettingsRequest request;
+  request.duplex = duplex_from_string(o.duplex);
+  request.objective = objective_from_string(o.objective);
+  request.method = method_from_string(o.method);
+  request.min_served = o.min_served;
+  request.allow_fewer = o.allow_fewer;
+  request.time_limit_s = o.time_limit_s;
   for (const std::string& kv : o.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
-    apply_setting(settings, kv.substr(0, eq), kv.substr(eq + 1));
+    request.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
+  const Settings settings = build_settings(request);
   require_valid(settings);  // before reading a start plan or solving
   // Checked before solving: a long solve must not end by destroying its own input.
   std::string out = o.output_path;

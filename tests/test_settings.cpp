@@ -101,3 +101,32 @@ TEST(SettingsTable, ListTextHasOneLinePerSetting) {
 }
 
 }  // namespace
+
+TEST(SettingsBuilder, AppliesTheProblemThenEveryNameValueInOrder) {
+  SettingsRequest request;
+  request.duplex = Duplex::HD;
+  request.objective = Objective::MaxThroughput;
+  request.method = Method::FixedTrajectory;
+  request.min_served = 4;
+  request.time_limit_s = 30;
+  request.set = {{"ipm_max_iterations", "50"}, {"backend", "ipopt"}, {"ipm_max_iterations", "60"}};
+  const Settings s = build_settings(request);
+  EXPECT_EQ(s.duplex, Duplex::HD);
+  EXPECT_EQ(s.objective, Objective::MaxThroughput);
+  EXPECT_EQ(s.method, Method::FixedTrajectory);
+  EXPECT_EQ(s.min_served, 4);
+  EXPECT_EQ(s.time_limit_s, 30.0);
+  EXPECT_EQ(s.backend, Backend::Ipopt);
+  EXPECT_EQ(s.ipm_max_iterations, 60);  // the later pair wins, as repeated --set does
+  // A name=value pair may also override a problem field, as `--set duplex=fd` does.
+  request.set = {{"duplex", "fd"}};
+  EXPECT_EQ(build_settings(request).duplex, Duplex::FD);
+  request.set = {{"no_such_setting", "1"}};
+  try {
+    build_settings(request);
+    FAIL() << "an unknown setting must throw";
+  } catch (const InputError& e) {
+    ASSERT_FALSE(e.problems().empty());
+    EXPECT_EQ(e.problems().front().path, "no_such_setting");
+  }
+}

@@ -171,6 +171,22 @@ std::string settings_list_text();
 void apply_setting(Settings& settings, const std::string& key, const std::string& value);
 // Throws InputError with every problem of settings.validate(), each named by its field.
 void require_valid(const Settings& settings);
+
+// What a front end (the CLI, the Python module, a sweep run) asks of a solve: the problem, then
+// `name=value` settings (--set, settings={...}, an experiment's "solver" objects) applied in
+// order. build_settings is the one way the three front ends build Settings; each then checks
+// them with require_valid (or validate()) before it reads more input.
+struct SettingsRequest {
+  Duplex duplex = Duplex::FD;
+  Objective objective = Objective::MaxServed;
+  Method method = Method::SCA;
+  int min_served = -1;
+  bool allow_fewer = false;
+  double time_limit_s = 0;  // 0 = none
+  std::vector<std::pair<std::string, std::string>> set;
+};
+// Throws InputError naming the key on an unknown key or a bad value (apply_setting).
+Settings build_settings(const SettingsRequest& request);
 // Every field as one JSON object {name: value} in table order (numbers, booleans, strings),
 // for the provenance of a plan.
 std::string settings_to_json_text(const Settings& settings);

@@ -260,24 +260,25 @@ std::mutex& solve_mutex() {
 SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const std::string& objective,
                      const std::string& method, const py::object& time_limit, const py::object& min_served,
                      bool allow_fewer, const py::object& settings_dict, const Plan* start, const py::object& progress) {
-  Settings settings;
-  settings.duplex = duplex_from_string(duplex);
-  settings.objective = objective_from_string(objective);
-  settings.method = method_from_string(method);
+  SettingsRequest request;
+  request.duplex = duplex_from_string(duplex);
+  request.objective = objective_from_string(objective);
+  request.method = method_from_string(method);
   if (!time_limit.is_none()) {
-    settings.time_limit_s = number_value("time_limit", time_limit);
+    request.time_limit_s = number_value("time_limit", time_limit);
   }
   if (!min_served.is_none())
-    settings.min_served = static_cast<int>(whole_in_range("min_served", min_served, 0, std::numeric_limits<int>::max()));
-  settings.allow_fewer = allow_fewer;
+    request.min_served = static_cast<int>(whole_in_range("min_served", min_served, 0, std::numeric_limits<int>::max()));
+  request.allow_fewer = allow_fewer;
   if (!settings_dict.is_none()) {
     if (!py::isinstance<py::dict>(settings_dict))
       throw InputError({{"settings", "expected a dict of setting -> value, got a " + type_name(settings_dict)}});
     for (const auto& [key, value] : settings_dict.cast<py::dict>()) {
       const std::string name = py::str(key);
-      apply_setting(settings, name, setting_text(name, value));
+      request.set.emplace_back(name, setting_text(name, value));
     }
   }
+  const Settings settings = build_settings(request);
   const auto bad = settings.validate();
   if (!bad.empty()) {
     std::vector<InputProblem> problems;

@@ -510,14 +510,14 @@ GeneratorRequest run_generator_request(const Experiment& e, const RunSpec& run) 
 }
 
 Settings run_settings(const Experiment& e, const RunSpec& run) {
-  Settings s;
-  s.duplex = run.duplex;
-  s.method = run.method;
-  s.objective = e.objective;
-  s.time_limit_s = e.time_limit_s;
-  for (const auto& [k, v] : e.solver_set) apply_setting(s, k, v);
-  for (const auto& [k, v] : e.curves.at(run.curve_index).solver_set) apply_setting(s, k, v);
-  return s;
+  SettingsRequest request;
+  request.duplex = run.duplex;
+  request.method = run.method;
+  request.objective = e.objective;
+  request.time_limit_s = e.time_limit_s;
+  for (const auto& [k, v] : e.solver_set) request.set.emplace_back(k, v);
+  for (const auto& [k, v] : e.curves.at(run.curve_index).solver_set) request.set.emplace_back(k, v);
+  return build_settings(request);
 }
 
 std::vector<InputProblem> check_experiment(const Experiment& e) {

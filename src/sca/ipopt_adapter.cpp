@@ -333,6 +333,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
 }
 
 std::string ipopt_options_problem(const std::string& options) {
+  if (options.empty()) return "";  // nothing to check: no IpoptApplication is built
   try {
     // No console journal: an unknown option is reported here, once, not printed by Ipopt.
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(/*create_console_out=*/false);

@@ -61,6 +61,18 @@ bool has_certified_plan(SolveStatus status) {
          status == SolveStatus::Interrupted;
 }
 
+Settings build_settings(const SettingsRequest& request) {
+  Settings settings;
+  settings.duplex = request.duplex;
+  settings.objective = request.objective;
+  settings.method = request.method;
+  settings.min_served = request.min_served;
+  settings.allow_fewer = request.allow_fewer;
+  settings.time_limit_s = request.time_limit_s;
+  for (const auto& [name, value] : request.set) apply_setting(settings, name, value);
+  return settings;
+}
+
 std::string history_to_csv(const std::vector<IterationRecord>& history) {
   std::ostringstream out;
   out.precision(10);
