@@ -139,7 +139,7 @@ ConvexSubproblem::ConvexSubproblem(const ScaledProblem& problem, const Subproble
 }
 
 // Implied bounds (spec_.implied_bounds): bounds that cut off no optimal plan but give every
-// variable a barrier term, so that Ipopt's steps stay in a compact region (measured in
+// variable a barrier term, so that a backend's steps stay in a compact region (measured in
 // docs/ALGORITHM.md). The box holds the start, the end, the gateway, every device and the
 // expansion point: projecting a trajectory onto a box that contains every node shortens
 // every link and no step, so some optimal trajectory lies inside it.

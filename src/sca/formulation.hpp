@@ -1,7 +1,7 @@
 // The convex subproblem of one SCA iteration, (P13) for FD and (P21) for HD, built around an
 // expansion point, in scaled units. Private to the library.
 //
-// Scaled units (so that Ipopt sees numbers of order 1..1000):
+// Scaled units (so that either backend sees numbers of order 1..1000):
 //   positions q~ = q / H;  distance term 1 + |q~ - w~|^2 = d^2 / H^2
 //   zeta = d^alpha / H^alpha  (the slack z of (P12:c) divided by H^alpha)
 //   tau = nu / sigma^2        (the slack t of (P12:d) divided by sigma^2; FD only)
