@@ -48,7 +48,7 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
     std::printf("%-22s %.3f Mbit (max-served start)\n", "start throughput", r.start_total_throughput_mbit);
   }
   std::printf("%-22s %.1f / %.1f Mbit\n", "max cache", r.evaluation.max_cache_bits / 1e6, scenario.cache_bits / 1e6);
-  std::printf("%-22s %d SCA, %d subproblem\n", "iterations", r.sca_iterations, r.ipopt_iterations);
+  std::printf("%-22s %d SCA, %d subproblem\n", "iterations", r.sca_iterations, r.subproblem_iterations);
   std::printf("%-22s %.2f s\n", "time", r.solve_s);
   std::printf("%-22s %s\n", "message", r.message.c_str());
 }
@@ -85,10 +85,15 @@ int run_solve(const SolveOptions& o) {
 
   ProgressCallback progress;
   if (!o.quiet) {
-    progress = [](const IterationRecord& r) {
-      std::fprintf(stderr, "[%3d] %-10s objective %12.5f  served %3d  mu %6.3g  viol %8.1e  %-28s ipopt %4d  %7.2f s\n",
+    progress = [backend = std::string(to_string(settings.backend))](const IterationRecord& r) {
+      // Which backend answered, from the status text, which names every attempt: "(after ...)"
+      // = handed on to Ipopt, "attempt N" = retried.
+      std::string solver = backend;
+      if (r.subproblem_status.find("(after ") != std::string::npos) solver += "+ipopt";
+      if (r.subproblem_status.find("attempt ") != std::string::npos) solver += " retried";
+      std::fprintf(stderr, "[%3d] %-10s objective %12.5f  served %3d  mu %6.3g  viol %8.1e  %-28s %s %4d  %7.2f s\n",
                    r.iteration, r.phase.c_str(), r.objective, r.served_rounded, r.mu, r.max_violation,
-                   r.subproblem_status.c_str(), r.ipopt_iterations, r.elapsed_s);
+                   r.subproblem_status.c_str(), solver.c_str(), r.subproblem_iterations, r.elapsed_s);
     };
   }
   SolveResult result = solve(scenario, settings, progress, has_start ? &start : nullptr);

@@ -68,7 +68,7 @@ for plan_path, eval_path in ((sys.argv[2], sys.argv[3]), (sys.argv[4], sys.argv[
         f"{ev['max_cache_mbit']:.1f} / {scenario['uav']['cache_mbit']:g}",
         "valid" if ev["valid"] else "INVALID",
         str(prov.get("status", "?")),
-        f"{prov.get('sca_iterations', '?')} ({prov.get('ipopt_iterations', '?')} subproblem)",
+        f"{prov.get('sca_iterations', '?')} ({prov.get('subproblem_iterations', prov.get('ipopt_iterations', '?'))} subproblem)",
         f"{summ['solve_s']:.1f}" if "solve_s" in summ else "?",
     ])
 rows = ["served / K", "served throughput (Mbit)", "total throughput (Mbit)", "max cache (Mbit)",

@@ -97,7 +97,7 @@ ResultRow sample_row(const RunSpec& run, const Experiment& e) {
   }
   r.status = r.certified ? "converged" : "no-feasible-start";
   r.sca_iterations = static_cast<int>(run.index);
-  r.ipopt_iterations = 7;
+  r.subproblem_iterations = 7;
   r.solve_s = 0.123456789;
   r.wall_s = 0.2;
   r.message = "note, with \"quotes\"";
@@ -510,4 +510,32 @@ TEST(Experiment, ExecuteRunWritesScenarioPlanAndResult) {
     EXPECT_FALSE(fs::exists(dir / "plan.json"));
   }
   fs::remove_all(dir);
+}
+
+TEST(Results, TheOldNameOfSubproblemIterationsIsStillRead) {
+  // Committed results (docs/results/*.csv) and run folders from before the rename name the
+  // column ipopt_iterations.
+  const std::string csv =
+      "figure,run_id,x_param,x,curve,label,method,duplex,objective,seed,K,certified,served,served_percent,"
+      "served_throughput_mbit,total_throughput_mbit,min_served,status,sca_iterations,ipopt_iterations,solve_s,wall_s\n"
+      "fig5,r1,cache_mbit,100,c,C,sca,fd,max-served,1,20,true,5,25.0,71.5,71.5,5,optimal,15,477,1.1,1.2\n";
+  const std::vector<ResultRow> rows = results_from_csv(csv, "old.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].subproblem_iterations, 477);
+  EXPECT_EQ(rows[0].sca_iterations, 15);
+  // Written back under the new name.
+  EXPECT_NE(results_to_csv(rows).find(",subproblem_iterations,"), std::string::npos);
+  std::string json = result_to_json_text(rows[0]);
+  const std::size_t at = json.find("subproblem_iterations");
+  ASSERT_NE(at, std::string::npos);
+  json.replace(at, std::string("subproblem_iterations").size(), "ipopt_iterations");
+  EXPECT_EQ(result_from_json_text(json, "old result.json").subproblem_iterations, 477);
+  // Every committed figure table still loads.
+  for (const char* fig : {"fig5", "fig7", "fig10", "fig11"}) {
+    const std::string path = std::string(UAVRELAY_SOURCE_DIR) + "/docs/results/" + fig + ".csv";
+    std::vector<ResultRow> committed;
+    ASSERT_NO_THROW(committed = results_from_csv(read_text(path), path)) << path;
+    ASSERT_FALSE(committed.empty()) << path;
+    EXPECT_GT(committed.front().subproblem_iterations, 0) << path;
+  }
 }

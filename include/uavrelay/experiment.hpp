@@ -112,7 +112,7 @@ struct ResultRow {
   // (Mbit; docs/BOUND.md). Unset for max-served runs and when the bound is not computed.
   std::optional<double> throughput_upper_bound_mbit;
   std::string status;              // solver status, or "crashed", "killed-timeout", "error"
-  int sca_iterations = 0, ipopt_iterations = 0;
+  int sca_iterations = 0, subproblem_iterations = 0;
   double solve_s = 0;              // the solver's time
   double wall_s = 0;               // the run's time (generate + solve + evaluate + files)
   std::string message;             // result.json only (not in the CSV)

@@ -217,8 +217,8 @@ struct IterationRecord {
   double mu = 0;              // penalty parameter used
   int served_rounded = 0;     // devices with lambda >= 0.5
   double max_violation = 0;   // worst constraint violation of the subproblem's solution
-  std::string subproblem_status;  // Ipopt's return status
-  int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
+  std::string subproblem_status;  // the backend's status text, naming every attempt ("ipm:Solved", "... (after ipm:...)")
+  int subproblem_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double approximate_s = 0, solve_s = 0, evaluate_s = 0;  // time of each phase of the iteration
   // max-throughput: the link assignment LP before this iteration (Settings::throughput_assignment):
   // its time, and whether its point replaced the SCA point as the expansion point.
@@ -234,7 +234,7 @@ struct SolveResult {
   Evaluation evaluation;      // the evaluator's verdict on `plan`
   std::vector<IterationRecord> history;
   int sca_iterations = 0;
-  int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
+  int subproblem_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double solve_s = 0;
   // max-throughput: the served count required, and the max-served start it began from.
   int min_served = 0;

@@ -239,7 +239,7 @@ py::dict record_dict(const IterationRecord& r) {
   d["served_rounded"] = r.served_rounded;
   d["max_violation"] = r.max_violation;
   d["subproblem_status"] = r.subproblem_status;
-  d["ipopt_iterations"] = r.ipopt_iterations;
+  d["subproblem_iterations"] = r.subproblem_iterations;
   d["approximate_s"] = r.approximate_s;
   d["solve_s"] = r.solve_s;
   d["evaluate_s"] = r.evaluate_s;
@@ -566,7 +566,9 @@ void bind_solve(py::module_& m) {
       }, "one dict per SCA iteration (the fields of `solve --log`)")
       .def("history_csv", [](const SolveResult& r) { return history_to_csv(r.history); }, "the history as `solve --log` writes it")
       .def_readonly("sca_iterations", &SolveResult::sca_iterations)
-      .def_readonly("ipopt_iterations", &SolveResult::ipopt_iterations)
+      .def_readonly("subproblem_iterations", &SolveResult::subproblem_iterations,
+                    "Newton steps or Ipopt iterations of every subproblem, either backend")
+      .def_readonly("ipopt_iterations", &SolveResult::subproblem_iterations, "the old name of subproblem_iterations")
       .def_readonly("solve_s", &SolveResult::solve_s, "wall-clock seconds")
       .def_readonly("min_served", &SolveResult::min_served)
       .def_readonly("start_total_throughput_mbit", &SolveResult::start_total_throughput_mbit)

@@ -130,7 +130,7 @@ std::vector<std::string> row_fields(const ResultRow& r) {
           opt_num(r.throughput_upper_bound_mbit),
           r.status,
           std::to_string(r.sca_iterations),
-          std::to_string(r.ipopt_iterations),
+          std::to_string(r.subproblem_iterations),
           number_field(r.solve_s),
           number_field(r.wall_s)};
 }
@@ -157,7 +157,7 @@ void set_field(ResultRow& r, const std::string& column, const std::string& v, co
     r.throughput_upper_bound_mbit = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
   else if (column == "status") r.status = v;
   else if (column == "sca_iterations") r.sca_iterations = static_cast<int>(parse_integer(v, what));
-  else if (column == "ipopt_iterations") r.ipopt_iterations = static_cast<int>(parse_integer(v, what));
+  else if (column == "subproblem_iterations") r.subproblem_iterations = static_cast<int>(parse_integer(v, what));
   else if (column == "solve_s") r.solve_s = parse_number(v, what);
   else if (column == "wall_s") r.wall_s = parse_number(v, what);
   // served_percent is derived; other columns are ignored.
@@ -179,7 +179,7 @@ const std::vector<std::string>& result_columns() {
       "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K",
       "certified", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit", "min_served",
       "upper_bound", "throughput_upper_bound_mbit",
-      "status", "sca_iterations", "ipopt_iterations", "solve_s", "wall_s"};
+      "status", "sca_iterations", "subproblem_iterations", "solve_s", "wall_s"};
   return columns;
 }
 
@@ -212,6 +212,11 @@ std::vector<ResultRow> results_from_csv(const std::string& text, const std::stri
   const auto& header = records.front();
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
+  // Results written before the column was renamed (docs/results/*.csv) name it ipopt_iterations.
+  if (!index.count("subproblem_iterations") && index.count("ipopt_iterations")) {
+    index["subproblem_iterations"] = index["ipopt_iterations"];
+    index.erase("ipopt_iterations");
+  }
   std::vector<InputProblem> problems;
   for (const auto& c : result_columns())
     if (c != "served_percent" && !is_optional_column(c) && !index.count(c)) problems.push_back({source, "CSV: missing column \"" + c + "\""});
@@ -237,7 +242,7 @@ std::string result_to_json_text(const ResultRow& r) {
   for (std::size_t i = 0; i < columns.size(); ++i) {
     const std::string& c = columns[i];
     const std::string& v = fields[i];
-    if (c == "seed" || c == "K" || c == "min_served" || c == "sca_iterations" || c == "ipopt_iterations" ||
+    if (c == "seed" || c == "K" || c == "min_served" || c == "sca_iterations" || c == "subproblem_iterations" ||
         c == "solve_s" || c == "wall_s")
       j[c] = Json::parse(v);
     else if (c == "certified")
@@ -258,7 +263,8 @@ ResultRow result_from_json_text(const std::string& text, const std::string& sour
   ResultRow row;
   for (const auto& c : result_columns()) {
     if (c == "served_percent") continue;
-    const auto it = j.find(c);
+    auto it = j.find(c);
+    if (it == j.end() && c == "subproblem_iterations") it = j.find("ipopt_iterations");  // its old name
     if (it == j.end() && is_optional_column(c)) continue;  // results from before the bound columns
     if (it == j.end()) throw InputError({{source, c + ": missing (required field)"}});
     std::string v;

@@ -176,7 +176,7 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
     row.message = result.message;
     row.min_served = result.min_served;
     row.sca_iterations = result.sca_iterations;
-    row.ipopt_iterations = result.ipopt_iterations;
+    row.subproblem_iterations = result.subproblem_iterations;
     row.solve_s = result.solve_s;
     if (result.upper_bound >= 0) row.upper_bound = result.upper_bound;
     if (result.throughput_upper_bound_mbit >= 0) row.throughput_upper_bound_mbit = result.throughput_upper_bound_mbit;

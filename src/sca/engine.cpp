@@ -121,9 +121,9 @@ Engine::Step Engine::iterate(const SubproblemSpec& spec, const Iterate& point, c
   step.solution = solver_->solve(request, phase_budget_);
   rec.solve_s = watch.seconds() - rec.approximate_s;
   rec.subproblem_status = step.solution.status;
-  rec.ipopt_iterations = step.solution.iterations;
+  rec.subproblem_iterations = step.solution.iterations;
   rec.max_violation = step.solution.max_violation;
-  ipopt_iterations_ += step.solution.iterations;
+  subproblem_iterations_ += step.solution.iterations;
   // Evaluate: the new point, made exact, and its true objective. A subproblem stopped by its
   // iteration or time budget still gives a usable point when that point is feasible: any
   // feasible point of the inner approximation is feasible for the true problem, and the

@@ -48,7 +48,7 @@ class Engine {
   const ScaledProblem& problem() const { return problem_; }
   const std::vector<bool>& servable() const { return servable_; }
   std::vector<IterationRecord>& history() { return history_; }
-  int ipopt_iterations() const { return ipopt_iterations_; }
+  int subproblem_iterations() const { return subproblem_iterations_; }
   double elapsed() const { return budget_.elapsed(); }
   // The time limit is shared out between phases (budget.hpp, time_share): each phase stops at
   // its own deadline, a fraction of the limit, so that certification always has time left.
@@ -127,7 +127,7 @@ class Engine {
   Budget budget_, phase_budget_;              // the whole solve's, the current phase's
   std::vector<bool> servable_;
   std::vector<IterationRecord> history_;
-  int ipopt_iterations_ = 0;
+  int subproblem_iterations_ = 0;
   int served_target_ = -1;
   double pending_assign_s_ = 0;
   bool pending_assigned_ = false;

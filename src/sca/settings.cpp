@@ -77,11 +77,11 @@ std::string history_to_csv(const std::vector<IterationRecord>& history) {
   std::ostringstream out;
   out.precision(10);
   out << "iteration,phase,objective,lambda_sum,penalty,mu,served_rounded,max_violation,subproblem_status,"
-         "ipopt_iterations,approximate_s,solve_s,evaluate_s,elapsed_s,assign_s,assigned\n";
+         "subproblem_iterations,approximate_s,solve_s,evaluate_s,elapsed_s,assign_s,assigned\n";
   for (const auto& r : history) {
     out << r.iteration << ',' << csv_quote(r.phase) << ',' << r.objective << ',' << r.lambda_sum << ',' << r.penalty << ','
         << r.mu << ',' << r.served_rounded << ',' << r.max_violation << ',' << csv_quote(r.subproblem_status) << ','
-        << r.ipopt_iterations << ',' << r.approximate_s << ',' << r.solve_s << ',' << r.evaluate_s << ','
+        << r.subproblem_iterations << ',' << r.approximate_s << ',' << r.solve_s << ',' << r.evaluate_s << ','
         << r.elapsed_s << ',' << r.assign_s << ',' << (r.assigned ? "true" : "false") << '\n';
   }
   return out.str();

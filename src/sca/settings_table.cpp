@@ -335,7 +335,7 @@ std::string solve_provenance_json_text(const std::string& tool, const Settings& 
   p["status"] = to_string(result.status);
   p["message"] = result.message;
   p["sca_iterations"] = result.sca_iterations;
-  p["ipopt_iterations"] = result.ipopt_iterations;  // subproblem iterations of either backend
+  p["subproblem_iterations"] = result.subproblem_iterations;  // subproblem iterations of either backend
   p["min_served"] = result.min_served;
   if (result.upper_bound >= 0) {
     p["upper_bound"] = result.upper_bound;

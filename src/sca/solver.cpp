@@ -28,7 +28,7 @@ void finish(SolveResult& result, Engine& engine, double seconds) {
   }
   result.history = engine.history();
   result.sca_iterations = static_cast<int>(result.history.size());
-  result.ipopt_iterations = engine.ipopt_iterations();
+  result.subproblem_iterations = engine.subproblem_iterations();
   result.solve_s = seconds;
   result.plan.summary.served = result.evaluation.served;
   result.plan.summary.served_throughput_mbit = result.evaluation.served_throughput_bits / 1e6;

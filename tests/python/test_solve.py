@@ -16,7 +16,7 @@ from conftest import PARTIAL_REQUEST, TINY, run_cli
 
 ARRAYS = ("trajectory", "uplink_bandwidth", "downlink_bandwidth", "uplink_power_w", "downlink_power_w")
 HISTORY_FIELDS = {"iteration", "phase", "objective", "lambda_sum", "penalty", "mu", "served_rounded",
-                  "max_violation", "subproblem_status", "ipopt_iterations", "approximate_s", "solve_s",
+                  "max_violation", "subproblem_status", "subproblem_iterations", "approximate_s", "solve_s",
                   "evaluate_s", "elapsed_s", "assign_s", "assigned"}
 
 
@@ -65,14 +65,14 @@ def test_result_record(tiny_fd):
     assert r.served == 3 and r.min_served == 3
     assert "certified 3 served" in r.message
     assert r.sca_iterations == len(r.history) >= 1
-    assert r.ipopt_iterations == sum(h["ipopt_iterations"] for h in r.history)
+    assert r.subproblem_iterations == sum(h["subproblem_iterations"] for h in r.history)
     for i, record in enumerate(r.history, start=1):
         assert set(record) == HISTORY_FIELDS
         assert record["iteration"] == i
         assert record["phase"] in ("relax", "penalty", "certify", "throughput")
     assert r.history_csv().splitlines()[0].split(",") == [
         "iteration", "phase", "objective", "lambda_sum", "penalty", "mu", "served_rounded", "max_violation",
-        "subproblem_status", "ipopt_iterations", "approximate_s", "solve_s", "evaluate_s", "elapsed_s",
+        "subproblem_status", "subproblem_iterations", "approximate_s", "solve_s", "evaluate_s", "elapsed_s",
         "assign_s", "assigned"]
     assert r.solve_s > 0
 

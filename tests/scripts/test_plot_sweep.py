@@ -18,7 +18,7 @@ import plot_sweep  # noqa: E402
 COLUMNS = ["figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K",
            "certified", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit",
            "min_served", "upper_bound", "throughput_upper_bound_mbit", "status", "sca_iterations",
-           "ipopt_iterations", "solve_s", "wall_s"]
+           "subproblem_iterations", "solve_s", "wall_s"]
 
 
 def row(x, curve, label, seed, served, bound, status="converged", thr="", thr_bound="", certified=True):
@@ -29,7 +29,7 @@ def row(x, curve, label, seed, served, bound, status="converged", thr="", thr_bo
             "served": str(served) if certified else "", "served_percent": "",
             "served_throughput_mbit": str(thr), "total_throughput_mbit": str(thr), "min_served": "0",
             "upper_bound": str(bound), "throughput_upper_bound_mbit": str(thr_bound), "status": status,
-            "sca_iterations": "1", "ipopt_iterations": "1", "solve_s": "0.1", "wall_s": "0.1"}
+            "sca_iterations": "1", "subproblem_iterations": "1", "solve_s": "0.1", "wall_s": "0.1"}
 
 
 EXPERIMENT = {"figure": "t", "title": "t", "curves": [
