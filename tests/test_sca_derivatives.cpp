@@ -261,7 +261,7 @@ TEST_P(SubproblemDerivatives, InteriorPointMatchesIpoptAndMeetsTheKktConditions)
   ConvexSubproblem sub(p, spec, busy_point(p, s));
   const SubproblemSolution ours = InteriorPointMethod(ipm::IpmSettings{}).solve(SubproblemRequest{sub}, Budget{});
   ASSERT_TRUE(ours.usable()) << ours.status;
-  const SubproblemSolution ref = solve_subproblem(sub, IpoptOptions{});
+  const SubproblemSolution ref = solve_with_ipopt(sub, IpoptOptions{});
   ASSERT_TRUE(ref.usable()) << ref.status;
   // Both stop at a relative tolerance of about 1e-7..1e-8 on objectives of order 1..10.
   EXPECT_NEAR(ours.objective, ref.objective, 1e-5 * std::max(1.0, std::abs(ref.objective)));

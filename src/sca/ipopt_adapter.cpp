@@ -256,10 +256,37 @@ SubproblemOutcome outcome_of(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// Sets every option of `text` ("name=value,...", Settings::ipopt_options) on `opt`: a whole
+// number as an integer (or a real: "tol=1"), another number as a real, anything else as a
+// string. Returns the first item Ipopt rejects, "" when it accepts them all; an item without
+// '=' is skipped (the syntax is checked by Settings::validate).
+std::string set_extra_options(Ipopt::OptionsList& opt, const std::string& text) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t comma = text.find(',', pos);
+    if (comma == std::string::npos) comma = text.size();
+    const std::string item = text.substr(pos, comma - pos);
+    pos = comma + 1;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+    bool accepted = false;
+    if (const auto whole = detail::parse_whole(value))
+      accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
+                 opt.SetNumericValue(name, static_cast<double>(*whole));
+    else if (const auto real = detail::parse_real(value))
+      accepted = opt.SetNumericValue(name, *real);
+    else
+      accepted = opt.SetStringValue(name, value);
+    if (!accepted) return item;
+  }
+  return "";
+}
+
 }  // namespace
 
 
-SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOptions& options,
+SubproblemSolution solve_with_ipopt(const ConvexSubproblem& sub, const IpoptOptions& options,
                                     const PrimalDual* warm) {
   SubproblemSolution failed;
   try {
@@ -286,32 +313,9 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
       opt.SetNumericValue("mu_init", 1e-4);
     }
     // Settings::ipopt_options "name=value,name=value": extra Ipopt options, for experiments.
-    if (!options.extra_options.empty()) {
-      const std::string& all = options.extra_options;
-      std::size_t pos = 0;
-      while (pos < all.size()) {
-        std::size_t comma = all.find(',', pos);
-        if (comma == std::string::npos) comma = all.size();
-        const std::string item = all.substr(pos, comma - pos);
-        pos = comma + 1;
-        const std::size_t eq = item.find('=');
-        if (eq == std::string::npos) continue;
-        const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
-        bool accepted = false;
-        if (const auto whole = detail::parse_whole(value)) {
-          // "tol=1" is a whole number for a real option.
-          accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
-                     opt.SetNumericValue(name, static_cast<double>(*whole));
-        } else if (const auto real = detail::parse_real(value)) {
-          accepted = opt.SetNumericValue(name, *real);
-        } else {
-          accepted = opt.SetStringValue(name, value);
-        }
-        if (!accepted) {
-          failed.status = "ipopt_options: Ipopt rejected \"" + item + "\"";
-          return failed;
-        }
-      }
+    if (const std::string rejected = set_extra_options(opt, options.extra_options); !rejected.empty()) {
+      failed.status = "ipopt_options: Ipopt rejected \"" + rejected + "\"";
+      return failed;
     }
     // Initialize("") so that a stray ipopt.opt in the working directory is never read.
     if (app->Initialize("") != Ipopt::Solve_Succeeded) {
@@ -337,26 +341,9 @@ std::string ipopt_options_problem(const std::string& options) {
   try {
     // No console journal: an unknown option is reported here, once, not printed by Ipopt.
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(/*create_console_out=*/false);
-    auto& opt = *app->Options();
-    std::size_t pos = 0;
-    while (pos < options.size()) {
-      std::size_t comma = options.find(',', pos);
-      if (comma == std::string::npos) comma = options.size();
-      const std::string item = options.substr(pos, comma - pos);
-      pos = comma + 1;
-      const std::size_t eq = item.find('=');
-      if (eq == std::string::npos) continue;  // the syntax is checked by the caller
-      const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
-      bool accepted = false;
-      if (const auto whole = detail::parse_whole(value))
-        accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
-                   opt.SetNumericValue(name, static_cast<double>(*whole));
-      else if (const auto real = detail::parse_real(value))
-        accepted = opt.SetNumericValue(name, *real);
-      else
-        accepted = opt.SetStringValue(name, value);
-      if (!accepted) return "Ipopt rejects \"" + item + "\" (an unknown option, or a value of the wrong type or range)";
-    }
+    const std::string rejected = set_extra_options(*app->Options(), options);
+    if (!rejected.empty())
+      return "Ipopt rejects \"" + rejected + "\" (an unknown option, or a value of the wrong type or range)";
   } catch (const std::exception& e) {
     return std::string("Ipopt could not check the options: ") + e.what();
   } catch (...) {

@@ -23,7 +23,7 @@ struct IpoptOptions {
   std::string extra_options;  // Settings::ipopt_options, "name=value,..."
 };
 
-SubproblemSolution solve_subproblem(const ConvexSubproblem& subproblem, const IpoptOptions& options,
+SubproblemSolution solve_with_ipopt(const ConvexSubproblem& subproblem, const IpoptOptions& options,
                                     const PrimalDual* warm = nullptr);
 
 // "" when Ipopt accepts every option of `options` ("name=value,..." as Settings::ipopt_options),

@@ -85,7 +85,7 @@ SubproblemSolution IpoptMethod::solve(const SubproblemRequest& request, const Bu
   if (budget.limited()) options.time_limit_s = budget.leaf_time_limit();
   const bool warm_fits = request.warm != nullptr &&
                          static_cast<int>(request.warm->x.size()) == request.subproblem.num_variables();
-  return solve_subproblem(request.subproblem, options, warm_fits ? request.warm : nullptr);
+  return solve_with_ipopt(request.subproblem, options, warm_fits ? request.warm : nullptr);
 }
 
 namespace {
