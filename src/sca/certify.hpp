@@ -1,6 +1,6 @@
-// Certification (docs/ALGORITHM.md): an SCA point made exact (tighten), the plan it describes
-// (extract_plan), the served set fixed and re-solved until the evaluator passes the plan
-// (certify_once, certify), and the straight-line floor under every answer. Private.
+// Certification (docs/ALGORITHM.md): the plan a point describes (extract_plan), the served set
+// fixed and re-solved until the evaluator passes the plan (certify_once, certify), and the
+// straight-line floor under every answer. Points are made exact by exact_point.hpp. Private.
 #pragma once
 
 #include <sstream>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sca/budget.hpp"
+#include "sca/exact_point.hpp"
 #include "sca/formulation.hpp"
 #include "uavrelay/evaluate.hpp"
 #include "uavrelay/plan.hpp"
@@ -16,11 +17,6 @@
 namespace uavrelay::sca {
 
 class Engine;
-
-// Brings a subproblem's solution back onto a point where every approximation is exact:
-// bounds and budgets clipped, rates no larger than the true a * Phi, bits consistent
-// (Y <= X), lambda and the ratio no larger than the bits support.
-Iterate tighten(const ScaledProblem& problem, Iterate x, const SubproblemSpec& spec);
 
 // The plan a point describes for the devices in `keep` (the others get nothing); `claimed`
 // are the devices it claims to serve. Unless the resources are fixed, bandwidth is trimmed so

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sca/budget.hpp"
-#include "sca/certify.hpp"
+#include "sca/exact_point.hpp"
 #include "sca/formulation.hpp"
 #include "sca/subproblem_solver.hpp"
 #include "uavrelay/solve.hpp"
@@ -75,7 +75,7 @@ class Engine {
   Iterate point_from_plan(const Plan& plan) const;
 
   // Brings a subproblem's solution back onto a point where every approximation is exact
-  // (certify.hpp).
+  // (exact_point.hpp).
   Iterate tighten(Iterate x, const SubproblemSpec& spec) const { return sca::tighten(problem_, std::move(x), spec); }
 
   // The true objective of a goal at a point (no approximation), and sum_k Y_k.
@@ -108,11 +108,6 @@ class Engine {
   void record_assignment(double seconds, bool accepted) {
     pending_assign_s_ += seconds;
     pending_assigned_ = pending_assigned_ || accepted;
-  }
-
-  // The plan a point describes (certify.hpp).
-  Plan extract_plan(const Iterate& x, const std::vector<bool>& keep, const std::vector<bool>& claimed) const {
-    return sca::extract_plan(scenario_, settings_, problem_, x, keep, claimed);
   }
 
   const Scenario& scenario() const { return scenario_; }
