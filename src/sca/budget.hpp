@@ -38,6 +38,17 @@ constexpr double kLinkAssignmentCap_s = 10.0;
 constexpr double kLeafMin_s = 0.01;
 }  // namespace time_share
 
+// Wall-clock seconds since construction (the one clock of the SCA: budgets, iteration records).
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
 // A wall clock started at construction, a limit (0 = none) and the caller's stop flag.
 // child(fraction) is the same clock with an earlier deadline; expired() is what every loop
 // tests between steps.
@@ -48,9 +59,7 @@ class Budget {
 
   bool limited() const { return limit_s_ > 0; }
   double time_limit() const { return limit_s_; }
-  double elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
+  double elapsed() const { return clock_.seconds(); }
   // Seconds to this budget's deadline (may be negative); infinity without a limit.
   double time_left() const {
     return limited() ? deadline_s_ - elapsed() : std::numeric_limits<double>::infinity();
@@ -73,7 +82,7 @@ class Budget {
  private:
   double limit_s_ = 0, deadline_s_ = 0;
   const std::atomic<bool>* stop_ = nullptr;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  Stopwatch clock_;
 };
 
 }  // namespace uavrelay::sca

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -20,16 +19,6 @@ namespace uavrelay::sca {
 
 // A ratio of delivered to needed bits counts as reached (every device of the set served).
 constexpr double kRatioReached = 1.0 - 1e-9;
-
-class Stopwatch {
- public:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 inline double sum_slots(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 

@@ -1,8 +1,9 @@
 // The straight-line equal-share floor (floor.hpp).
 #include "sca/floor.hpp"
 
+#include "sca/budget.hpp"
+
 #include <algorithm>
-#include <chrono>
 #include <numeric>
 
 #include "uavrelay/channel.hpp"
@@ -109,10 +110,8 @@ FloorPlan certify_claims(const Scenario& s, const Plan& base, std::vector<bool> 
 
 FloorPlan floor_for_rule(const Scenario& s, Duplex duplex, const std::vector<Windows>& windows, ShareRule rule,
                          double time_left_s) {
-  const auto started = std::chrono::steady_clock::now();
-  auto out_of_time = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > time_left_s;
-  };
+  const Stopwatch clock;
+  auto out_of_time = [&] { return clock.seconds() > time_left_s; };
   const int K = s.num_devices();
   std::vector<bool> planned(K);
   for (int k = 0; k < K; ++k) planned[k] = windows[k].uplink_length() > 0 && windows[k].downlink_length() > 0;

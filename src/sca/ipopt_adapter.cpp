@@ -3,12 +3,12 @@
 #include "sca/ipopt_adapter.hpp"
 
 #include "model/text_number.hpp"
+#include "sca/budget.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -183,8 +183,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
     result.iterations = iter;
     // Ipopt 3.11 limits CPU time only; on a loaded machine wall time runs ahead of it, so the
     // solve's wall-clock limit is enforced here (Ipopt then stops with User_Requested_Stop).
-    if (time_limit_s_ > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > time_limit_s_)
+    if (time_limit_s_ > 0 && clock_.seconds() > time_limit_s_)
       return false;
     return true;
   }
@@ -215,7 +214,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
   std::vector<RowSide> row_side_;
   bool convexified_hessian_ = true;
   double time_limit_s_ = 0;
-  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  Stopwatch clock_;
   std::vector<double> xl_, xu_, gl_, gu_;
 };
 
