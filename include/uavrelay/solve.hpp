@@ -227,6 +227,28 @@ struct IterationRecord {
   double elapsed_s = 0;       // since the solve began
 };
 
+// Every field of an IterationRecord as visit(name, value), in one order: the history CSV's
+// columns (history_to_csv) and the keys of the Python module's history dicts.
+template <class Visit>
+void for_each_field(const IterationRecord& r, Visit&& visit) {
+  visit("iteration", r.iteration);
+  visit("phase", r.phase);
+  visit("objective", r.objective);
+  visit("lambda_sum", r.lambda_sum);
+  visit("penalty", r.penalty);
+  visit("mu", r.mu);
+  visit("served_rounded", r.served_rounded);
+  visit("max_violation", r.max_violation);
+  visit("subproblem_status", r.subproblem_status);
+  visit("subproblem_iterations", r.subproblem_iterations);
+  visit("approximate_s", r.approximate_s);
+  visit("solve_s", r.solve_s);
+  visit("evaluate_s", r.evaluate_s);
+  visit("elapsed_s", r.elapsed_s);
+  visit("assign_s", r.assign_s);
+  visit("assigned", r.assigned);
+}
+
 struct SolveResult {
   SolveStatus status = SolveStatus::NoFeasibleStart;
   std::string message;

@@ -230,22 +230,7 @@ void set_served_ids(Plan& p, const std::vector<std::string>& ids) {
 
 py::dict record_dict(const IterationRecord& r) {
   py::dict d;
-  d["iteration"] = r.iteration;
-  d["phase"] = r.phase;
-  d["objective"] = r.objective;
-  d["lambda_sum"] = r.lambda_sum;
-  d["penalty"] = r.penalty;
-  d["mu"] = r.mu;
-  d["served_rounded"] = r.served_rounded;
-  d["max_violation"] = r.max_violation;
-  d["subproblem_status"] = r.subproblem_status;
-  d["subproblem_iterations"] = r.subproblem_iterations;
-  d["approximate_s"] = r.approximate_s;
-  d["solve_s"] = r.solve_s;
-  d["evaluate_s"] = r.evaluate_s;
-  d["elapsed_s"] = r.elapsed_s;
-  d["assign_s"] = r.assign_s;
-  d["assigned"] = r.assigned;
+  for_each_field(r, [&](const char* name, const auto& value) { d[name] = value; });
   return d;
 }
 

@@ -4,6 +4,7 @@
 #include <map>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "model/csv_text.hpp"
 #include "uavrelay/solve.hpp"
@@ -76,13 +77,23 @@ Settings build_settings(const SettingsRequest& request) {
 std::string history_to_csv(const std::vector<IterationRecord>& history) {
   std::ostringstream out;
   out.precision(10);
-  out << "iteration,phase,objective,lambda_sum,penalty,mu,served_rounded,max_violation,subproblem_status,"
-         "subproblem_iterations,approximate_s,solve_s,evaluate_s,elapsed_s,assign_s,assigned\n";
+  const char* separator = "";
+  for_each_field(IterationRecord{}, [&](const char* name, const auto&) {
+    out << separator << name;
+    separator = ",";
+  });
+  out << '\n';
   for (const auto& r : history) {
-    out << r.iteration << ',' << csv_quote(r.phase) << ',' << r.objective << ',' << r.lambda_sum << ',' << r.penalty << ','
-        << r.mu << ',' << r.served_rounded << ',' << r.max_violation << ',' << csv_quote(r.subproblem_status) << ','
-        << r.subproblem_iterations << ',' << r.approximate_s << ',' << r.solve_s << ',' << r.evaluate_s << ','
-        << r.elapsed_s << ',' << r.assign_s << ',' << (r.assigned ? "true" : "false") << '\n';
+    separator = "";
+    for_each_field(r, [&](const char*, const auto& value) {
+      using T = std::decay_t<decltype(value)>;
+      out << separator;
+      separator = ",";
+      if constexpr (std::is_same_v<T, std::string>) out << csv_quote(value);
+      else if constexpr (std::is_same_v<T, bool>) out << (value ? "true" : "false");
+      else out << value;
+    });
+    out << '\n';
   }
   return out.str();
 }
