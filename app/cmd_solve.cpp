@@ -57,7 +57,7 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
                 r.plan.summary.expected_delivered_devices.value_or(0), r.plan.summary.expected_delivered_mbit.value_or(0));
   }
   std::printf("%-22s %.1f / %.1f Mbit\n", "max cache", r.evaluation.max_cache_bits / 1e6, scenario.cache_bits / 1e6);
-  std::printf("%-22s %d SCA, %d subproblem\n", "iterations", r.sca_iterations, r.ipopt_iterations);
+  std::printf("%-22s %d SCA, %d subproblem\n", "iterations", r.sca_iterations, r.subproblem_iterations);
   std::printf("%-22s %.2f s\n", "time", r.solve_s);
   std::printf("%-22s %s\n", "message", r.message.c_str());
 }
@@ -72,18 +72,19 @@ int run_solve(const SolveOptions& o) {
     return run_fleet_solve({o.scenario_path, o.duplex, o.objective, o.method, o.min_served, o.allow_fewer, o.start_path,
                             o.output_path, o.log_path, o.time_limit_s, o.sets, o.quiet});
   const Scenario scenario = read_scenario(o.scenario_path);
-  Settings settings;
-  settings.duplex = duplex_from_string(o.duplex);
-  settings.objective = objective_from_string(o.objective);
-  settings.method = method_from_string(o.method);
-  settings.min_served = o.min_served;
-  settings.allow_fewer = o.allow_fewer;
-  settings.time_limit_s = o.time_limit_s;
+  SettingsRequest request;
+  request.duplex = duplex_from_string(o.duplex);
+  request.objective = objective_from_string(o.objective);
+  request.method = method_from_string(o.method);
+  request.min_served = o.min_served;
+  request.allow_fewer = o.allow_fewer;
+  request.time_limit_s = o.time_limit_s;
   for (const std::string& kv : o.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
-    apply_setting(settings, kv.substr(0, eq), kv.substr(eq + 1));
+    request.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
+  const Settings settings = build_settings(request);
   require_valid(settings);  // before reading a start plan or solving
   // Checked before solving: a long solve must not end by destroying its own input.
   std::string out = o.output_path;
@@ -97,10 +98,15 @@ int run_solve(const SolveOptions& o) {
 
   ProgressCallback progress;
   if (!o.quiet) {
-    progress = [](const IterationRecord& r) {
-      std::fprintf(stderr, "[%3d] %-10s objective %12.5f  served %3d  mu %6.3g  viol %8.1e  %-28s ipopt %4d  %7.2f s\n",
+    progress = [backend = std::string(to_string(settings.backend))](const IterationRecord& r) {
+      // Which backend answered, from the status text, which names every attempt: "(after ...)"
+      // = handed on to Ipopt, "attempt N" = retried.
+      std::string solver = backend;
+      if (r.subproblem_status.find("(after ") != std::string::npos) solver += "+ipopt";
+      if (r.subproblem_status.find("attempt ") != std::string::npos) solver += " retried";
+      std::fprintf(stderr, "[%3d] %-10s objective %12.5f  served %3d  mu %6.3g  viol %8.1e  %-28s %s %4d  %7.2f s\n",
                    r.iteration, r.phase.c_str(), r.objective, r.served_rounded, r.mu, r.max_violation,
-                   r.subproblem_status.c_str(), r.ipopt_iterations, r.elapsed_s);
+                   r.subproblem_status.c_str(), solver.c_str(), r.subproblem_iterations, r.elapsed_s);
     };
   }
   SolveResult result = solve(scenario, settings, progress, has_start ? &start : nullptr);

@@ -166,7 +166,7 @@ struct ResultRow {
   std::optional<int> guaranteed;
   std::optional<double> expected_delivered_devices, expected_delivered_mbit;
   std::string status;              // solver status, or "crashed", "killed-timeout", "error"
-  int sca_iterations = 0, ipopt_iterations = 0;
+  int sca_iterations = 0, subproblem_iterations = 0;
   double solve_s = 0;              // the solver's time
   double wall_s = 0;               // the run's time (generate + solve + evaluate + files)
   std::string message;             // result.json only (not in the CSV)

@@ -188,6 +188,22 @@ std::string settings_list_text();
 void apply_setting(Settings& settings, const std::string& key, const std::string& value);
 // Throws InputError with every problem of settings.validate(), each named by its field.
 void require_valid(const Settings& settings);
+
+// What a front end (the CLI, the Python module, a sweep run) asks of a solve: the problem, then
+// `name=value` settings (--set, settings={...}, an experiment's "solver" objects) applied in
+// order. build_settings is the one way the three front ends build Settings; each then checks
+// them with require_valid (or validate()) before it reads more input.
+struct SettingsRequest {
+  Duplex duplex = Duplex::FD;
+  Objective objective = Objective::MaxServed;
+  Method method = Method::SCA;
+  int min_served = -1;
+  bool allow_fewer = false;
+  double time_limit_s = 0;  // 0 = none
+  std::vector<std::pair<std::string, std::string>> set;
+};
+// Throws InputError naming the key on an unknown key or a bad value (apply_setting).
+Settings build_settings(const SettingsRequest& request);
 // Every field as one JSON object {name: value} in table order (numbers, booleans, strings),
 // for the provenance of a plan.
 std::string settings_to_json_text(const Settings& settings);
@@ -218,8 +234,8 @@ struct IterationRecord {
   double mu = 0;              // penalty parameter used
   int served_rounded = 0;     // devices with lambda >= 0.5
   double max_violation = 0;   // worst constraint violation of the subproblem's solution
-  std::string subproblem_status;  // Ipopt's return status
-  int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
+  std::string subproblem_status;  // the backend's status text, naming every attempt ("ipm:Solved", "... (after ipm:...)")
+  int subproblem_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double approximate_s = 0, solve_s = 0, evaluate_s = 0;  // time of each phase of the iteration
   // max-throughput: the link assignment LP before this iteration (Settings::throughput_assignment):
   // its time, and whether its point replaced the SCA point as the expansion point.
@@ -228,6 +244,28 @@ struct IterationRecord {
   double elapsed_s = 0;       // since the solve began
 };
 
+// Every field of an IterationRecord as visit(name, value), in one order: the history CSV's
+// columns (history_to_csv) and the keys of the Python module's history dicts.
+template <class Visit>
+void for_each_field(const IterationRecord& r, Visit&& visit) {
+  visit("iteration", r.iteration);
+  visit("phase", r.phase);
+  visit("objective", r.objective);
+  visit("lambda_sum", r.lambda_sum);
+  visit("penalty", r.penalty);
+  visit("mu", r.mu);
+  visit("served_rounded", r.served_rounded);
+  visit("max_violation", r.max_violation);
+  visit("subproblem_status", r.subproblem_status);
+  visit("subproblem_iterations", r.subproblem_iterations);
+  visit("approximate_s", r.approximate_s);
+  visit("solve_s", r.solve_s);
+  visit("evaluate_s", r.evaluate_s);
+  visit("elapsed_s", r.elapsed_s);
+  visit("assign_s", r.assign_s);
+  visit("assigned", r.assigned);
+}
+
 struct SolveResult {
   SolveStatus status = SolveStatus::NoFeasibleStart;
   std::string message;
@@ -235,7 +273,7 @@ struct SolveResult {
   Evaluation evaluation;      // the evaluator's verdict on `plan`
   std::vector<IterationRecord> history;
   int sca_iterations = 0;
-  int ipopt_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
+  int subproblem_iterations = 0;  // subproblem iterations of either backend (Newton steps or Ipopt iterations)
   double solve_s = 0;
   // max-throughput: the served count required, and the max-served start it began from.
   int min_served = 0;

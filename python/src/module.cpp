@@ -30,7 +30,10 @@
 namespace py = pybind11;
 using namespace uavrelay;
 
+// The topics bound in files of their own.
+void bind_view(py::module_& m);    // view.cpp
 void bind_robust(py::module_& m);  // robust.cpp
+void bind_fleet(py::module_& m);   // fleet.cpp
 
 namespace {
 
@@ -245,22 +248,7 @@ void set_served_ids(Plan& p, const std::vector<std::string>& ids) {
 
 py::dict record_dict(const IterationRecord& r) {
   py::dict d;
-  d["iteration"] = r.iteration;
-  d["phase"] = r.phase;
-  d["objective"] = r.objective;
-  d["lambda_sum"] = r.lambda_sum;
-  d["penalty"] = r.penalty;
-  d["mu"] = r.mu;
-  d["served_rounded"] = r.served_rounded;
-  d["max_violation"] = r.max_violation;
-  d["subproblem_status"] = r.subproblem_status;
-  d["ipopt_iterations"] = r.ipopt_iterations;
-  d["approximate_s"] = r.approximate_s;
-  d["solve_s"] = r.solve_s;
-  d["evaluate_s"] = r.evaluate_s;
-  d["elapsed_s"] = r.elapsed_s;
-  d["assign_s"] = r.assign_s;
-  d["assigned"] = r.assigned;
+  for_each_field(r, [&](const char* name, const auto& value) { d[name] = value; });
   return d;
 }
 
@@ -268,24 +256,25 @@ py::dict record_dict(const IterationRecord& r) {
 SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const std::string& objective,
                      const std::string& method, const py::object& time_limit, const py::object& min_served,
                      bool allow_fewer, const py::object& settings_dict, const Plan* start, const py::object& progress) {
-  Settings settings;
-  settings.duplex = duplex_from_string(duplex);
-  settings.objective = objective_from_string(objective);
-  settings.method = method_from_string(method);
+  SettingsRequest request;
+  request.duplex = duplex_from_string(duplex);
+  request.objective = objective_from_string(objective);
+  request.method = method_from_string(method);
   if (!time_limit.is_none()) {
-    settings.time_limit_s = number_value("time_limit", time_limit);
+    request.time_limit_s = number_value("time_limit", time_limit);
   }
   if (!min_served.is_none())
-    settings.min_served = static_cast<int>(whole_in_range("min_served", min_served, 0, std::numeric_limits<int>::max()));
-  settings.allow_fewer = allow_fewer;
+    request.min_served = static_cast<int>(whole_in_range("min_served", min_served, 0, std::numeric_limits<int>::max()));
+  request.allow_fewer = allow_fewer;
   if (!settings_dict.is_none()) {
     if (!py::isinstance<py::dict>(settings_dict))
       throw InputError({{"settings", "expected a dict of setting -> value, got a " + type_name(settings_dict)}});
     for (const auto& [key, value] : settings_dict.cast<py::dict>()) {
       const std::string name = py::str(key);
-      apply_setting(settings, name, setting_text(name, value));
+      request.set.emplace_back(name, setting_text(name, value));
     }
   }
+  const Settings settings = build_settings(request);
   const auto bad = settings.validate();
   if (!bad.empty()) {
     std::vector<InputProblem> problems;
@@ -399,13 +388,10 @@ void translate_input_error(std::exception_ptr p) {
 
 }  // namespace
 
-void bind_view(py::module_& m);  // view.cpp
-void bind_fleet(py::module_& m);  // python/src/fleet.cpp
+namespace {
 
-PYBIND11_MODULE(_uavrelay, m) {
-  m.doc() = "uavrelay: UAV relay mission planning for emergency IoT networks (docs/PYTHON.md)";
-  m.attr("__version__") = UAVRELAY_VERSION;
-
+// InputError and IoError, and the translation of the library's exceptions into them.
+void bind_errors(py::module_& m) {
   input_error_type = PyErr_NewExceptionWithDoc(
       "uavrelay.InputError",
       "Bad input (a file, a field, an option). str(error) is the command line's message, one "
@@ -417,7 +403,10 @@ PYBIND11_MODULE(_uavrelay, m) {
                                             PyExc_OSError, nullptr);
   m.add_object("IoError", py::handle(io_error_type));
   py::register_exception_translator(&translate_input_error);
+}
 
+// Scenario, Devices, read_scenario, generate and the key lists.
+void bind_scenario(py::module_& m) {
   // ---- Scenario ----
   py::class_<DeviceTable>(m, "Devices", "The devices of a scenario as columns (K devices).")
       .def_readonly("ids", &DeviceTable::ids, "device ids, list of K str")
@@ -477,7 +466,10 @@ PYBIND11_MODULE(_uavrelay, m) {
     for (const SettingInfo& info : settings_table()) names.push_back(info.name);
     return names;
   }, "The solver settings accepted by solve(settings={...}), in table order");
+}
 
+// Plan, read_plan, equal_share_plan.
+void bind_plan(py::module_& m) {
   // ---- Plan ----
   py::class_<Plan>(m, "Plan", "A plan: trajectory, bandwidth and power of every link in every slot")
       .def_static("from_json", &plan_from_json_text, py::arg("text"), "Parses a uavrelay-plan/1 JSON text")
@@ -537,15 +529,20 @@ PYBIND11_MODULE(_uavrelay, m) {
     return equal_share_plan(s, duplex_from_string(duplex));
   }, py::arg("scenario"), py::arg("duplex") = "fd",
         "The equal shares of MODEL.md on the straight line; every device claimed unserved");
+}
 
+// evaluate, evaluation_report.
+void bind_evaluate(py::module_& m) {
   // ---- Evaluate ----
   m.def("evaluate", [](const Scenario& s, const Plan& p) { return json_loads(evaluation_to_json_text(evaluate(s, p))); },
         py::arg("scenario"), py::arg("plan"), "The evaluator's verdict: the dict of `uavrelay evaluate --json`");
   m.def("evaluation_report", [](const Scenario& s, const Plan& p) { return evaluation_report(s, evaluate(s, p)); },
         py::arg("scenario"), py::arg("plan"), "The evaluator's text report (`uavrelay evaluate`)");
+}
 
+// SolveResult and solve.
+void bind_solve(py::module_& m) {
   // ---- Solve ----
-  // No upper bound is exposed: SolveResult has no such field yet (docs/PYTHON.md).
   py::class_<SolveResult>(m, "SolveResult", "The outcome of solve()")
       .def_property_readonly("status", [](const SolveResult& r) { return to_string(r.status); },
                              "the CLI's status word: converged, iteration-limit, time-limit, ...")
@@ -567,7 +564,9 @@ PYBIND11_MODULE(_uavrelay, m) {
       }, "one dict per SCA iteration (the fields of `solve --log`)")
       .def("history_csv", [](const SolveResult& r) { return history_to_csv(r.history); }, "the history as `solve --log` writes it")
       .def_readonly("sca_iterations", &SolveResult::sca_iterations)
-      .def_readonly("ipopt_iterations", &SolveResult::ipopt_iterations)
+      .def_readonly("subproblem_iterations", &SolveResult::subproblem_iterations,
+                    "Newton steps or Ipopt iterations of every subproblem, either backend")
+      .def_readonly("ipopt_iterations", &SolveResult::subproblem_iterations, "the old name of subproblem_iterations")
       .def_readonly("solve_s", &SolveResult::solve_s, "wall-clock seconds")
       .def_readonly("min_served", &SolveResult::min_served)
       .def_readonly("start_total_throughput_mbit", &SolveResult::start_total_throughput_mbit)
@@ -586,15 +585,31 @@ PYBIND11_MODULE(_uavrelay, m) {
         py::arg("min_served") = py::none(), py::arg("allow_fewer") = false, py::arg("settings") = py::none(),
         py::arg("start") = nullptr, py::arg("progress") = py::none(),
         "Plans a mission (`uavrelay solve`); releases the GIL, Ctrl-C interrupts it");
+}
 
+// simulate.
+void bind_simulate(py::module_& m) {
   // ---- Simulate ----
   m.def("simulate", &py_simulate, py::arg("scenario"), py::arg("plan"), py::kw_only(), py::arg("trials") = 10000,
         py::arg("seed") = 1, py::arg("rician_k") = py::none(), py::arg("rician_k_db") = py::none(),
         py::arg("loop_fading") = "none", py::arg("threads") = 0,
         "Monte Carlo fading simulation (`uavrelay simulate --json`), per-device arrays as numpy");
+}
 
+}  // namespace
+
+PYBIND11_MODULE(_uavrelay, m) {
+  m.doc() = "uavrelay: UAV relay mission planning for emergency IoT networks (docs/PYTHON.md)";
+  m.attr("__version__") = UAVRELAY_VERSION;
+  bind_errors(m);
+  bind_scenario(m);
+  bind_plan(m);
+  bind_evaluate(m);
+  bind_solve(m);
+  bind_simulate(m);
   bind_view(m);
   bind_robust(m);
   bind_fleet(m);
+  // Last: the guards patch the classes bound above.
   python::bind_guards(m);
 }

@@ -1,7 +1,7 @@
 // The convex subproblem of one SCA iteration, (P13) for FD and (P21) for HD, built around an
 // expansion point, in scaled units. Private to the library.
 //
-// Scaled units (so that Ipopt sees numbers of order 1..1000):
+// Scaled units (so that either backend sees numbers of order 1..1000):
 //   positions q~ = q / H;  distance term 1 + |q~ - w~|^2 = d^2 / H^2
 //   zeta = d^alpha / H^alpha  (the slack z of (P12:c) divided by H^alpha)
 //   tau = nu / sigma^2        (the slack t of (P12:d) divided by sigma^2; FD only)
@@ -18,6 +18,9 @@
 #include "uavrelay/scenario.hpp"
 
 namespace uavrelay::sca {
+
+// "No bound" in a subproblem's variable and row bounds (above Ipopt's nlp_upper_bound_inf, 1e19).
+constexpr double kNoBound = 2e19;
 
 // Problem data in scaled units, computed once per solve.
 struct ScaledProblem {
@@ -160,7 +163,18 @@ class ConvexSubproblem {
   void device_data_rows(const double* x, RowWriter& w) const;
   void cache_rows(const double* x, RowWriter& w) const;
   void min_served_row(const double* x, RowWriter& w) const;
+  // The box of the implied bounds (spec_.implied_bounds), and the variables' layout in parts.
+  struct LayoutBox {
+    bool implied = false;
+    Vec2 low, high;
+    double half_alpha = 1;
+    double zeta_max(Vec2 node) const;  // the largest zeta of a link to `node` from the box
+  };
+  LayoutBox layout_box(const Iterate& point) const;
   void build_layout(const Iterate& point);
+  void layout_trajectory(const Iterate& point, const LayoutBox& box);
+  void layout_links(const Iterate& point, const LayoutBox& box);
+  void layout_served(const Iterate& point);
   void build_objective();
 
   const ScaledProblem& problem_;

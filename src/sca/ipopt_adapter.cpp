@@ -3,12 +3,12 @@
 #include "sca/ipopt_adapter.hpp"
 
 #include "model/text_number.hpp"
+#include "sca/budget.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -22,9 +22,9 @@ using Ipopt::Number;
 
 class SubproblemTnlp : public Ipopt::TNLP {
  public:
-  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double max_wall_s)
+  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double time_limit_s)
       : sub_(sub), warm_(warm), jac_(jacobian_structure(sub)), hess_(hessian_structure(sub)),
-        convexified_hessian_(convexified_hessian), max_wall_s_(max_wall_s) {
+        convexified_hessian_(convexified_hessian), time_limit_s_(time_limit_s) {
     sub_.bounds(xl_, xu_, gl_, gu_);
     // Which side of each row is its feasible one, once (eval_h reads it per Hessian entry).
     row_side_.resize(gl_.size(), RowSide::Other);
@@ -183,8 +183,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
     result.iterations = iter;
     // Ipopt 3.11 limits CPU time only; on a loaded machine wall time runs ahead of it, so the
     // solve's wall-clock limit is enforced here (Ipopt then stops with User_Requested_Stop).
-    if (max_wall_s_ > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > max_wall_s_)
+    if (time_limit_s_ > 0 && clock_.seconds() > time_limit_s_)
       return false;
     return true;
   }
@@ -214,8 +213,8 @@ class SubproblemTnlp : public Ipopt::TNLP {
   enum class RowSide : signed char { Other, UpperOnly, LowerOnly };
   std::vector<RowSide> row_side_;
   bool convexified_hessian_ = true;
-  double max_wall_s_ = 0;
-  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  double time_limit_s_ = 0;
+  Stopwatch clock_;
   std::vector<double> xl_, xu_, gl_, gu_;
 };
 
@@ -256,14 +255,41 @@ SubproblemOutcome outcome_of(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// Sets every option of `text` ("name=value,...", Settings::ipopt_options) on `opt`: a whole
+// number as an integer (or a real: "tol=1"), another number as a real, anything else as a
+// string. Returns the first item Ipopt rejects, "" when it accepts them all; an item without
+// '=' is skipped (the syntax is checked by Settings::validate).
+std::string set_extra_options(Ipopt::OptionsList& opt, const std::string& text) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t comma = text.find(',', pos);
+    if (comma == std::string::npos) comma = text.size();
+    const std::string item = text.substr(pos, comma - pos);
+    pos = comma + 1;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+    bool accepted = false;
+    if (const auto whole = detail::parse_whole(value))
+      accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
+                 opt.SetNumericValue(name, static_cast<double>(*whole));
+    else if (const auto real = detail::parse_real(value))
+      accepted = opt.SetNumericValue(name, *real);
+    else
+      accepted = opt.SetStringValue(name, value);
+    if (!accepted) return item;
+  }
+  return "";
+}
+
 }  // namespace
 
 
-SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOptions& options,
+SubproblemSolution solve_with_ipopt(const ConvexSubproblem& sub, const IpoptOptions& options,
                                     const PrimalDual* warm) {
   SubproblemSolution failed;
   try {
-    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.max_cpu_s);
+    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.time_limit_s);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(false);
     auto& opt = *app->Options();
@@ -272,7 +298,7 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
     opt.SetNumericValue("tol", options.tolerance);
     opt.SetNumericValue("constr_viol_tol", options.tolerance);
     opt.SetIntegerValue("max_iter", options.max_iterations);
-    if (options.max_cpu_s > 0) opt.SetNumericValue("max_cpu_time", options.max_cpu_s);
+    if (options.time_limit_s > 0) opt.SetNumericValue("max_cpu_time", options.time_limit_s);
     opt.SetStringValue("hessian_approximation", "exact");
     opt.SetStringValue("linear_solver", "mumps");
     opt.SetStringValue("mu_strategy", options.mu_strategy);
@@ -286,32 +312,9 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
       opt.SetNumericValue("mu_init", 1e-4);
     }
     // Settings::ipopt_options "name=value,name=value": extra Ipopt options, for experiments.
-    if (!options.extra_options.empty()) {
-      const std::string& all = options.extra_options;
-      std::size_t pos = 0;
-      while (pos < all.size()) {
-        std::size_t comma = all.find(',', pos);
-        if (comma == std::string::npos) comma = all.size();
-        const std::string item = all.substr(pos, comma - pos);
-        pos = comma + 1;
-        const std::size_t eq = item.find('=');
-        if (eq == std::string::npos) continue;
-        const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
-        bool accepted = false;
-        if (const auto whole = detail::parse_whole(value)) {
-          // "tol=1" is a whole number for a real option.
-          accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
-                     opt.SetNumericValue(name, static_cast<double>(*whole));
-        } else if (const auto real = detail::parse_real(value)) {
-          accepted = opt.SetNumericValue(name, *real);
-        } else {
-          accepted = opt.SetStringValue(name, value);
-        }
-        if (!accepted) {
-          failed.status = "ipopt_options: Ipopt rejected \"" + item + "\"";
-          return failed;
-        }
-      }
+    if (const std::string rejected = set_extra_options(opt, options.extra_options); !rejected.empty()) {
+      failed.status = "ipopt_options: Ipopt rejected \"" + rejected + "\"";
+      return failed;
     }
     // Initialize("") so that a stray ipopt.opt in the working directory is never read.
     if (app->Initialize("") != Ipopt::Solve_Succeeded) {
@@ -333,29 +336,13 @@ SubproblemSolution solve_subproblem(const ConvexSubproblem& sub, const IpoptOpti
 }
 
 std::string ipopt_options_problem(const std::string& options) {
+  if (options.empty()) return "";  // nothing to check: no IpoptApplication is built
   try {
     // No console journal: an unknown option is reported here, once, not printed by Ipopt.
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(/*create_console_out=*/false);
-    auto& opt = *app->Options();
-    std::size_t pos = 0;
-    while (pos < options.size()) {
-      std::size_t comma = options.find(',', pos);
-      if (comma == std::string::npos) comma = options.size();
-      const std::string item = options.substr(pos, comma - pos);
-      pos = comma + 1;
-      const std::size_t eq = item.find('=');
-      if (eq == std::string::npos) continue;  // the syntax is checked by the caller
-      const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
-      bool accepted = false;
-      if (const auto whole = detail::parse_whole(value))
-        accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
-                   opt.SetNumericValue(name, static_cast<double>(*whole));
-      else if (const auto real = detail::parse_real(value))
-        accepted = opt.SetNumericValue(name, *real);
-      else
-        accepted = opt.SetStringValue(name, value);
-      if (!accepted) return "Ipopt rejects \"" + item + "\" (an unknown option, or a value of the wrong type or range)";
-    }
+    const std::string rejected = set_extra_options(*app->Options(), options);
+    if (!rejected.empty())
+      return "Ipopt rejects \"" + rejected + "\" (an unknown option, or a value of the wrong type or range)";
   } catch (const std::exception& e) {
     return std::string("Ipopt could not check the options: ") + e.what();
   } catch (...) {
