@@ -79,8 +79,10 @@ def load_json(path):
 
 # Numeric columns of results.csv (empty = not applicable); seed is always a whole number.
 NUMBER_COLUMNS = ("x", "K", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit",
-                  "min_served", "upper_bound", "throughput_upper_bound_mbit", "sca_iterations",
-                  "ipopt_iterations", "solve_s", "wall_s")
+                  "min_served", "upper_bound", "throughput_upper_bound_mbit", "guaranteed",
+                  "expected_delivered_devices", "expected_delivered_mbit", "sca_iterations",
+                  "subproblem_iterations", "ipopt_iterations", "solve_s", "wall_s")
+# (ipopt_iterations: the name of subproblem_iterations in results written before it was renamed.)
 
 
 def row_problem(row):

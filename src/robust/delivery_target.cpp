@@ -236,7 +236,7 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
       history.push_back(rec);
     }
     sca_total += r.sca_iterations;
-    subproblem_total += r.ipopt_iterations;
+    subproblem_total += r.subproblem_iterations;
     return r;
   };
 
@@ -258,7 +258,7 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
   auto finish = [&](SolveResult out, const std::string& note) {
     out.history = history;
     out.sca_iterations = sca_total;
-    out.ipopt_iterations = subproblem_total;
+    out.subproblem_iterations = subproblem_total;
     out.solve_s = elapsed();
     out.plan.summary.solve_s = out.solve_s;
     out.plan.summary.iterations = sca_total;
@@ -339,6 +339,9 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
   auto solve_inflated = [&](int solve_index, const Settings& inner) -> bool {
     const Scenario inflated = inflated_scenario(scenario, margins);
     SolveResult r = run_solve(inflated, inner, nullptr);
+    // A solve cut by what was left of the limit makes the loop's outcome a time-limit one,
+    // whichever candidate is kept.
+    if (r.status == SolveStatus::TimeLimit) hit_time_limit = true;
     if (!has_certified_plan(r.status)) {
       stop_reason = "solve " + std::to_string(solve_index) + " found no certified plan (" + to_string(r.status) + ")";
       return false;
