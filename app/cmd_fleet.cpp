@@ -48,25 +48,16 @@ void require_readable(const std::string& path) {
 
 }  // namespace
 
-int run_fleet_solve(const FleetSolveArgs& o) {
+int run_fleet_solve(const SolveArgs& o) {
   const FleetScenario fleet = read_fleet_scenario(o.scenario_path);
-  Settings settings;
-  settings.duplex = duplex_from_string(o.duplex);
-  settings.objective = objective_from_string(o.objective);
-  settings.min_served = o.min_served;
-  settings.allow_fewer = o.allow_fewer;
-  settings.time_limit_s = o.time_limit_s;
   std::string method_text = o.method;
   if (method_text == "sca") {
     std::fprintf(stderr, "note: the joint fleet solver is not available yet; planning with --method partitioned\n");
     method_text = "partitioned";
   }
   const FleetMethod method = fleet_method_from_string(method_text);
-  for (const std::string& kv : o.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
-    apply_setting(settings, kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  // Each UAV's share is planned by the single-UAV solver; solve_fleet sets its method.
+  const Settings settings = build_settings(solve_settings_request(o, Method::SCA));
   require_valid(settings);
   if (!o.start_path.empty())
     throw InputError({{"--start", std::string("a fleet solve starts from its own partitioned plan; --start is for one UAV")}});

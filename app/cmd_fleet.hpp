@@ -6,27 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "commands.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/simulate.hpp"
 
 namespace uavrelay::cli {
 
-struct FleetSolveArgs {
-  std::string scenario_path;
-  std::string duplex = "fd";
-  std::string objective = "max-served";
-  std::string method = "partitioned";
-  int min_served = -1;
-  bool allow_fewer = false;
-  std::string start_path;
-  std::string output_path;
-  std::string log_path;
-  double time_limit_s = 0;
-  std::vector<std::string> sets;
-  bool quiet = false;
-};
-
-int run_fleet_solve(const FleetSolveArgs& args);
+int run_fleet_solve(const SolveArgs& args);
 int run_fleet_evaluate(const std::string& scenario_path, const std::string& plan_path, bool json);
 int run_fleet_bound(const std::string& scenario_path, const std::string& duplex, double time_limit_s, bool json);
 int run_fleet_simulate(const std::string& scenario_path, const std::string& plan_path, const SimulationOptions& options,

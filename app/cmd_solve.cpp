@@ -14,23 +14,23 @@
 
 namespace uavrelay::cli {
 
-namespace {
+SettingsRequest solve_settings_request(const SolveArgs& o, Method method) {
+  SettingsRequest request;
+  request.duplex = duplex_from_string(o.duplex);
+  request.objective = objective_from_string(o.objective);
+  request.method = method;
+  request.min_served = o.min_served;
+  request.allow_fewer = o.allow_fewer;
+  request.time_limit_s = o.time_limit_s;
+  for (const std::string& kv : o.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
+    request.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  return request;
+}
 
-struct SolveOptions {
-  std::string scenario_path;
-  std::string duplex = "fd";
-  std::string objective = "max-served";
-  std::string method = "sca";
-  int min_served = -1;
-  bool allow_fewer = false;
-  std::string start_path;
-  std::string output_path;
-  std::string log_path;
-  double time_limit_s = 0;
-  std::vector<std::string> sets;
-  bool quiet = false;
-  bool list_settings = false;
-};
+namespace {
 
 void print_summary(const Scenario& scenario, const Settings& settings, const SolveResult& r) {
   std::printf("%-22s %s\n", "scenario", scenario.name.c_str());
@@ -62,29 +62,16 @@ void print_summary(const Scenario& scenario, const Settings& settings, const Sol
   std::printf("%-22s %s\n", "message", r.message.c_str());
 }
 
-int run_solve(const SolveOptions& o) {
+int run_solve(const SolveArgs& o) {
   if (o.list_settings) {
     std::cout << settings_list_text();
     return kExitOk;
   }
   if (o.scenario_path.empty()) throw InputError({{"scenario", std::string("required: the scenario file to plan for")}});
   if (is_fleet_scenario_file(o.scenario_path))
-    return run_fleet_solve({o.scenario_path, o.duplex, o.objective, o.method, o.min_served, o.allow_fewer, o.start_path,
-                            o.output_path, o.log_path, o.time_limit_s, o.sets, o.quiet});
+    return run_fleet_solve(o);
   const Scenario scenario = read_scenario(o.scenario_path);
-  SettingsRequest request;
-  request.duplex = duplex_from_string(o.duplex);
-  request.objective = objective_from_string(o.objective);
-  request.method = method_from_string(o.method);
-  request.min_served = o.min_served;
-  request.allow_fewer = o.allow_fewer;
-  request.time_limit_s = o.time_limit_s;
-  for (const std::string& kv : o.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw InputError({{"--set", "expected setting=value, got \"" + kv + "\""}});
-    request.set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
-  const Settings settings = build_settings(request);
+  const Settings settings = build_settings(solve_settings_request(o, method_from_string(o.method)));
   require_valid(settings);  // before reading a start plan or solving
   // Checked before solving: a long solve must not end by destroying its own input.
   std::string out = o.output_path;
@@ -142,7 +129,7 @@ int run_solve(const SolveOptions& o) {
 }  // namespace
 
 void register_solve(CLI::App& app, int& exit_code) {
-  auto opts = std::make_shared<SolveOptions>();
+  auto opts = std::make_shared<SolveArgs>();
   auto* sub = app.add_subcommand("solve", "plan a mission: trajectory, bandwidth and power of every link");
   sub->add_option("scenario", opts->scenario_path, "scenario JSON file (required unless --list-settings)");
   sub->add_option("--duplex", opts->duplex, "fd or hd (default fd)");

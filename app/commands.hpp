@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "uavrelay/solve.hpp"
+
 namespace uavrelay::cli {
 
 constexpr int kExitOk = 0;
@@ -18,6 +20,27 @@ constexpr int kExitInvalidPlan = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitSolverFailed = 3;
 constexpr int kExitIoError = 4;  // an output could not be written (disk full, permissions)
+
+// The arguments of `uavrelay solve`, shared by its single-UAV side (cmd_solve.cpp) and its
+// fleet side (cmd_fleet.cpp).
+struct SolveArgs {
+  std::string scenario_path;
+  std::string duplex = "fd";
+  std::string objective = "max-served";
+  std::string method = "sca";
+  int min_served = -1;
+  bool allow_fewer = false;
+  std::string start_path;
+  std::string output_path;
+  std::string log_path;
+  double time_limit_s = 0;
+  std::vector<std::string> sets;  // --set NAME=VALUE, in order
+  bool quiet = false;
+  bool list_settings = false;
+};
+// The settings request of those arguments (throws InputError naming --set on a pair without
+// '='); `method` is the single-UAV method each UAV is planned with.
+SettingsRequest solve_settings_request(const SolveArgs& args, Method method);
 
 // Each register function adds one subcommand to `app`; when it runs, it stores its exit code
 // in `exit_code`.
