@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "uavrelay/evaluate.hpp"
+#include "uavrelay/fleet.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 
@@ -29,7 +30,7 @@ std::vector<DeviceState> device_states();
 // One device over the mission; every vector has N entries, index n = slot n + 1.
 struct DeviceTimeline {
   std::string id;
-  int uav = 0;                       // index of the UAV it is associated with (0: the only one)
+  int uav = 0;                       // index of its UAV (0: the only one; -1: a fleet device with no UAV)
   std::vector<double> uplink_bps;    // r1[k][n], plan_rates (Lemma 1 planning rates)
   std::vector<double> downlink_bps;  // r2[k][n]
   std::vector<double> uplink_bits;   // bits sent in the slot, delta * r1[k][n]
@@ -54,6 +55,11 @@ struct MissionTimeline {
 // The timeline of a plan whose shape has been checked, from the rates of plan_rates and the
 // verdict `evaluation` = evaluate(scenario, plan).
 MissionTimeline mission_timeline(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation);
+// The timeline of a fleet plan, `evaluation` = evaluate(fleet, plan): each UAV's devices as the
+// single-UAV timeline of its subscenario (its band, noise and cache), `uav` its index, one
+// cache series per UAV. A device with no UAV has no link and is missed from the end of its
+// uplink window on. Throws InputError when the plan's shape does not match.
+MissionTimeline mission_timeline(const FleetScenario& fleet, const FleetPlan& plan, const FleetEvaluation& evaluation);
 
 // One row per device and slot: slot,device,state,uplink_bps,downlink_bps,uplink_bits,
 // downlink_bits,collected_bits,delivered_bits,held_bits,cache_bits (cache_bits: the whole
@@ -72,6 +78,9 @@ constexpr double kMaxViewDeviceSlots = 1e6;
 // invalid plan (with its violations in a banner): refusing one is the caller's choice.
 // A mission above kMaxViewDeviceSlots is refused (InputError naming "plan").
 std::string mission_view_html(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation);
+// The page of a fleet plan: every UAV with its trajectory and cache, each device linked to its
+// own UAV; `evaluation` = evaluate(fleet, plan) (the fleet evaluator's verdict and served count).
+std::string mission_view_html(const FleetScenario& fleet, const FleetPlan& plan, const FleetEvaluation& evaluation);
 
 // Writes a page (or any text) atomically: the old file or the whole new one, never half.
 // Throws IoError naming the path.

@@ -81,6 +81,19 @@ std::string py_view_html(const Scenario& scenario, const Plan& plan, bool allow_
   return mission_view_html(scenario, plan, evaluation);
 }
 
+std::string py_fleet_view_html(const FleetScenario& fleet, const FleetPlan& plan, bool allow_invalid) {
+  const FleetEvaluation evaluation = evaluate(fleet, plan);  // checks the shape first
+  if (!evaluation.valid && !allow_invalid) {
+    std::vector<InputProblem> problems{{"plan", "does not pass the fleet evaluator (" +
+                                                    std::to_string(evaluation.violations.size()) +
+                                                    " violations); allow_invalid=True to view it anyway"}};
+    for (std::size_t i = 0; i < evaluation.violations.size() && i < 5; ++i)
+      problems.push_back({"plan", evaluation.violations[i].constraint + ": " + evaluation.violations[i].message});
+    throw InputError(std::move(problems));
+  }
+  return mission_view_html(fleet, plan, evaluation);
+}
+
 }  // namespace
 
 void bind_view(py::module_& m) {
@@ -94,4 +107,8 @@ void bind_view(py::module_& m) {
   m.def("view_html", &py_view_html, py::arg("scenario"), py::arg("plan"), py::kw_only(),
         py::arg("allow_invalid") = false,
         "The self-contained HTML page of `uavrelay view`; an invalid plan raises InputError unless allow_invalid");
+  m.def("view_html", &py_fleet_view_html, py::arg("scenario"), py::arg("plan"), py::kw_only(),
+        py::arg("allow_invalid") = false,
+        "The page of a fleet plan (every UAV, each device with its own); an invalid plan raises InputError unless "
+        "allow_invalid");
 }

@@ -120,3 +120,4 @@ def _plan_view(self, scenario, allow_invalid=False):
 
 
 Plan.view = _plan_view
+FleetPlan.view = _plan_view  # view_html takes a FleetScenario and a FleetPlan too

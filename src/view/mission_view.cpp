@@ -50,43 +50,63 @@ std::string script_safe(const std::string& json_text) {
   return out;
 }
 
-nlohmann::json view_data(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation) {
+// One UAV of the page: its fields and its planned trajectory.
+struct PageUav {
+  std::string id;
+  double altitude_m = 0, max_speed_mps = 0, cache_capacity_bits = 0, bandwidth_hz = 0;
+  const std::vector<Vec2>* trajectory_m = nullptr;
+};
+
+template <typename ViolationList>
+nlohmann::json evaluation_data(bool valid, int served, bool claims_true, const ViolationList& all) {
+  nlohmann::json violations = nlohmann::json::array();
+  for (std::size_t i = 0; i < all.size() && i < kBannerViolations; ++i)
+    violations.push_back(all[i].constraint + ": " + all[i].message);
+  return {{"valid", valid},
+          {"served", served},
+          {"claims_true", claims_true},
+          {"violation_count", all.size()},
+          {"violations", std::move(violations)}};
+}
+
+// The page's data (docs/VIEW.md): `common` holds the slots, gateway, channel and devices, the
+// windows are those of `duplex` over all of its devices (a fleet's HD e_max is over all, too).
+nlohmann::json view_data(const Scenario& common, Duplex duplex, Objective objective, const std::string& method,
+                         nlohmann::json evaluation, const std::vector<PageUav>& uavs,
+                         const MissionTimeline& timeline) {
   using nlohmann::json;
-  const MissionTimeline timeline = mission_timeline(scenario, plan, evaluation);
   json root;
   root["format"] = "uavrelay-view/1";
-  root["scenario"] = {{"name", scenario.name},
-                      {"slots", scenario.slots},
-                      {"slot_s", scenario.slot_s},
-                      {"gateway_m", point(scenario.gateway_m)},
-                      {"bandwidth_hz", scenario.bandwidth_hz},
-                      {"rate_threshold_bps", scenario.rate_threshold_bps}};
-  root["plan"] = {{"duplex", to_string(plan.duplex)}, {"objective", to_string(plan.objective)}, {"method", plan.method}};
-  json violations = json::array();
-  for (std::size_t i = 0; i < evaluation.violations.size() && i < kBannerViolations; ++i)
-    violations.push_back(evaluation.violations[i].constraint + ": " + evaluation.violations[i].message);
-  root["evaluation"] = {{"valid", evaluation.valid},
-                        {"served", evaluation.served},
-                        {"claims_true", evaluation.claims_true},
-                        {"violation_count", evaluation.violations.size()},
-                        {"violations", std::move(violations)}};
-  // Every UAV of the mission (one today; a fleet plan adds one entry per UAV, docs/VIEW.md).
-  json trajectory = json::array();
-  for (const Vec2& q : plan.trajectory_m) trajectory.push_back(point(q));
-  root["uavs"] = json::array({{{"id", "u1"},
-                               {"altitude_m", scenario.altitude_m},
-                               {"max_speed_mps", scenario.max_speed_mps},
-                               {"cache_capacity_bits", scenario.cache_bits},
-                               {"trajectory_m", std::move(trajectory)},
-                               {"cache_bits", series(timeline.cache_bits.at(0))}}});
+  root["scenario"] = {{"name", common.name},
+                      {"slots", common.slots},
+                      {"slot_s", common.slot_s},
+                      {"gateway_m", point(common.gateway_m)},
+                      {"bandwidth_hz", common.bandwidth_hz},
+                      {"rate_threshold_bps", common.rate_threshold_bps}};
+  root["plan"] = {{"duplex", to_string(duplex)}, {"objective", to_string(objective)}, {"method", method}};
+  root["evaluation"] = std::move(evaluation);
+  // Every UAV of the mission, in the scenario's order (a device's "uav" indexes this list).
+  json uav_list = json::array();
+  for (std::size_t m = 0; m < uavs.size(); ++m) {
+    json trajectory = json::array();
+    for (const Vec2& q : *uavs[m].trajectory_m) trajectory.push_back(point(q));
+    uav_list.push_back({{"id", uavs[m].id},
+                        {"altitude_m", uavs[m].altitude_m},
+                        {"max_speed_mps", uavs[m].max_speed_mps},
+                        {"cache_capacity_bits", uavs[m].cache_capacity_bits},
+                        {"bandwidth_hz", uavs[m].bandwidth_hz},
+                        {"trajectory_m", std::move(trajectory)},
+                        {"cache_bits", series(timeline.cache_bits.at(m))}});
+  }
+  root["uavs"] = std::move(uav_list);
   json states = json::array();
   for (DeviceState state : device_states()) states.push_back(to_string(state));
   root["states"] = std::move(states);
   json devices = json::array();
-  for (int k = 0; k < scenario.num_devices(); ++k) {
-    const Device& device = scenario.devices[k];
+  for (int k = 0; k < common.num_devices(); ++k) {
+    const Device& device = common.devices[k];
     const DeviceTimeline& line = timeline.devices[k];
-    const Windows w = device_windows(scenario, k, plan.duplex);
+    const Windows w = device_windows(common, k, duplex);
     json state = json::array();
     for (DeviceState s : line.state) state.push_back(static_cast<int>(s));
     devices.push_back({{"id", device.id},
@@ -108,24 +128,54 @@ nlohmann::json view_data(const Scenario& scenario, const Plan& plan, const Evalu
   return root;
 }
 
-}  // namespace
-
-std::string mission_view_html(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation) {
-  const double device_slots = static_cast<double>(scenario.num_devices()) * scenario.slots;
+void refuse_oversized(const Scenario& common) {
+  const double device_slots = static_cast<double>(common.num_devices()) * common.slots;
   if (device_slots > kMaxViewDeviceSlots) {
     char text[200];
     std::snprintf(text, sizeof text,
                   "a page of %d devices x %d slots (%.0f device-slots) is too large to play in a browser; the viewer "
                   "draws at most %.0f (evaluate --per-slot gives the numbers of any size)",
-                  scenario.num_devices(), scenario.slots, device_slots, kMaxViewDeviceSlots);
+                  common.num_devices(), common.slots, device_slots, kMaxViewDeviceSlots);
     throw InputError({{"plan", text}});
   }
+}
+
+std::string page_with(const nlohmann::json& data) {
   std::string page = view::kMissionViewTemplate;
   const std::size_t marker = page.find(kDataMarker);
   if (marker == std::string::npos) throw std::logic_error("the mission page template has no data marker");
-  page.replace(marker, std::char_traits<char>::length(kDataMarker),
-               script_safe(view_data(scenario, plan, evaluation).dump()));
+  page.replace(marker, std::char_traits<char>::length(kDataMarker), script_safe(data.dump()));
   return page;
+}
+
+}  // namespace
+
+std::string mission_view_html(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation) {
+  refuse_oversized(scenario);
+  const MissionTimeline timeline = mission_timeline(scenario, plan, evaluation);
+  const PageUav uav{"u1", scenario.altitude_m, scenario.max_speed_mps, scenario.cache_bits, scenario.bandwidth_hz,
+                    &plan.trajectory_m};
+  return page_with(view_data(scenario, plan.duplex, plan.objective, plan.method,
+                             evaluation_data(evaluation.valid, evaluation.served, evaluation.claims_true,
+                                             evaluation.violations),
+                             {uav}, timeline));
+}
+
+std::string mission_view_html(const FleetScenario& fleet, const FleetPlan& plan, const FleetEvaluation& evaluation) {
+  refuse_oversized(fleet.common);
+  const MissionTimeline timeline = mission_timeline(fleet, plan, evaluation);
+  std::vector<PageUav> uavs;
+  for (int m = 0; m < fleet.num_uavs(); ++m) {
+    const FleetUav& u = fleet.uavs[m];
+    uavs.push_back({u.id, u.altitude_m, u.max_speed_mps, u.cache_bits, u.bandwidth_hz, &plan.uavs[m].trajectory_m});
+  }
+  nlohmann::json data = view_data(fleet.common, plan.duplex, plan.objective, plan.method,
+                                  evaluation_data(evaluation.valid, evaluation.served, evaluation.claims_true,
+                                                  evaluation.violations),
+                                  uavs, timeline);
+  data["scenario"]["min_separation_m"] = fleet.min_separation_m;
+  if (fleet.num_uavs() > 1) data["evaluation"]["min_separation_found_m"] = shown(evaluation.min_separation_found_m);
+  return page_with(data);
 }
 
 }  // namespace uavrelay

@@ -136,13 +136,55 @@ MissionTimeline mission_timeline(const Scenario& scenario, const Plan& plan, con
   return timeline;
 }
 
+MissionTimeline mission_timeline(const FleetScenario& fleet, const FleetPlan& plan, const FleetEvaluation& evaluation) {
+  check_fleet_plan_shape(fleet, plan);
+  const int slots = fleet.common.slots;
+  MissionTimeline timeline;
+  timeline.slots = slots;
+  timeline.slot_s = fleet.common.slot_s;
+  timeline.served = evaluation.served;
+  timeline.devices.resize(fleet.common.devices.size());
+  // Each UAV's part is the single-UAV mission of its subscenario, as the fleet evaluator sees it.
+  for (int m = 0; m < fleet.num_uavs(); ++m) {
+    const std::vector<int> mine = devices_of_uav(plan, m);
+    Evaluation part;
+    part.served = evaluation.uavs.at(m).served;
+    part.cache_bits = evaluation.uavs.at(m).cache_bits;
+    for (int k : mine) part.devices.push_back(evaluation.devices.at(k));
+    MissionTimeline own = mission_timeline(uav_subscenario(fleet, m, mine), uav_subplan(plan, m, mine), part);
+    timeline.cache_bits.push_back(std::move(own.cache_bits.at(0)));
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      own.devices[i].uav = m;
+      timeline.devices[mine[i]] = std::move(own.devices[i]);
+    }
+  }
+  // A device with no UAV: nothing moves; it can never be served once its uplink window closes.
+  for (std::size_t k = 0; k < plan.association.size(); ++k) {
+    if (plan.association[k] >= 0) continue;
+    const Device& device = fleet.common.devices[k];
+    DeviceTimeline line;
+    line.id = device.id;
+    line.uav = -1;
+    line.served = false;
+    for (auto* values : {&line.uplink_bps, &line.downlink_bps, &line.uplink_bits, &line.downlink_bits,
+                         &line.collected_bits, &line.delivered_bits, &line.held_bits})
+      values->assign(slots, 0.0);
+    line.state.assign(slots, DeviceState::Waiting);
+    for (int n = 0; n < slots; ++n)
+      if (n + 1 == slots || n + 1 >= device.end_slot) line.state[n] = DeviceState::Missed;
+    line.outcome = "missed: associated with no UAV";
+    timeline.devices[k] = std::move(line);
+  }
+  return timeline;
+}
+
 std::string timeline_to_csv(const MissionTimeline& timeline) {
   std::ostringstream out;
   out << "slot,device,state,uplink_bps,downlink_bps,uplink_bits,downlink_bits,collected_bits,delivered_bits,"
          "held_bits,cache_bits\n";
   for (int n = 0; n < timeline.slots; ++n) {
     for (const DeviceTimeline& line : timeline.devices) {
-      const double cache = timeline.cache_bits.at(static_cast<std::size_t>(line.uav))[n];
+      const double cache = line.uav < 0 ? 0.0 : timeline.cache_bits.at(static_cast<std::size_t>(line.uav))[n];
       out << n + 1 << ',' << csv_quote(line.id) << ',' << to_string(line.state[n]);
       for (double value : {line.uplink_bps[n], line.downlink_bps[n], line.uplink_bits[n], line.downlink_bits[n],
                            line.collected_bits[n], line.delivered_bits[n], line.held_bits[n], cache})

@@ -76,3 +76,35 @@ def test_an_invalid_plan_is_refused_unless_allowed(tiny, sim_plan):
     with pytest.raises(uavrelay.InputError, match="unclaimed-served"):
         plan.view(tiny)
     assert '"valid":false' in plan.view(tiny, allow_invalid=True).html
+
+
+
+def page_data(page):
+    start = page.index('<script id="mission-data" type="application/json">')
+    start = page.index(">", start) + 1
+    return json.loads(page[start:page.index("</script>", start)])
+
+
+def test_fleet_plan_view_draws_every_uav_and_each_devices_own():
+    fleet = uavrelay.generate_fleet("fleet", seed=2, K=8, N=50, M=2, area=600, start_max=10, end_min=20, end_max=35)
+    solved = uavrelay.solve_fleet(fleet, "fd", method="partitioned")
+    assert solved.certified, solved.message
+    plan = solved.plan
+    data = page_data(plan.view(fleet).html)
+    assert [u["id"] for u in data["uavs"]] == ["u1", "u2"]
+    # 7 significant digits on the page (docs/VIEW.md): 1e-6 relative of ~600 m.
+    np.testing.assert_allclose(np.array([u["trajectory_m"] for u in data["uavs"]]), plan.trajectories, rtol=1e-6,
+                               atol=1e-9)
+    assert [d["uav"] for d in data["devices"]] == list(plan.association)
+    served = uavrelay.evaluate_fleet(fleet, plan)["served"]
+    assert data["evaluation"]["served"] == served > 0
+    delivered = data["states"].index("delivered")
+    assert sum(d["state"][-1] == delivered for d in data["devices"]) == served
+
+
+def test_an_invalid_fleet_plan_is_refused_unless_allowed():
+    fleet = uavrelay.read_fleet_scenario(str(FIXTURES / "fleet-tiny-sep15.scenario.json"))
+    plan = uavrelay.read_fleet_plan(str(FIXTURES / "fleet-tiny-too-close.plan.json"))  # 10 m apart, 15 m needed
+    with pytest.raises(uavrelay.InputError, match="separation"):
+        plan.view(fleet)
+    assert page_data(plan.view(fleet, allow_invalid=True).html)["evaluation"]["valid"] is False

@@ -120,3 +120,39 @@ def test_the_play_button_advances_the_mission(mission, browser):
     browser.find_element(By.ID, "play").click()  # pause
     paused_at = browser.find_element(By.ID, "slot").get_attribute("value")
     assert browser.find_element(By.ID, "slot-label").text.startswith("slot " + paused_at + " of 60")
+
+
+@pytest.fixture(scope="module")
+def fleet_mission(tmp_path_factory):
+    """A 2-UAV partitioned plan of a small fleet drop, its page written by the CLI."""
+    folder = tmp_path_factory.mktemp("fleet-view")
+    fleet = uavrelay.generate_fleet("fleet", seed=2, K=8, N=50, M=2, area=600, start_max=10, end_min=20, end_max=35)
+    solved = uavrelay.solve_fleet(fleet, "fd", method="partitioned")
+    assert solved.certified, solved.message
+    scenario_path, plan_path, page = folder / "f.json", folder / "f.plan.json", folder / "fleet.html"
+    fleet.write(str(scenario_path))
+    solved.plan.write(str(plan_path))
+    run_cli("view", scenario_path, plan_path, "-o", page)
+    served = json.loads(run_cli("evaluate", scenario_path, plan_path, "--json").stdout)["served"]
+    assert served > 0
+    return {"page": page, "served": served, "devices": 8, "slots": 50, "folder": folder}
+
+
+def test_a_fleet_page_shows_every_uav_and_the_fleet_evaluators_served_count(fleet_mission, browser):
+    browser.get(fleet_mission["page"].as_uri())
+    WebDriverWait(browser, 30).until(lambda d: d.find_element(By.ID, "slot-label").text.startswith("slot 1 of"))
+    # One key and one cache gauge per UAV.
+    keys = [k.text for k in browser.find_elements(By.CSS_SELECTOR, "#uav-keys span")]
+    assert [k.split(" ")[0] for k in keys[:2]] == ["u1", "u2"], keys
+    assert len(browser.find_elements(By.CSS_SELECTOR, "#gauges .gauge-row")) == 2
+    slider = browser.find_element(By.ID, "slot")
+    slider.click()
+    slider.send_keys(Keys.END)
+    assert browser.find_element(By.ID, "slot-label").text.startswith("slot 50 of 50")
+    shown = counts(browser)
+    assert shown["delivered"] == fleet_mission["served"]
+    assert sum(shown.values()) == fleet_mission["devices"]
+    errors = [entry for entry in browser.get_log("browser") if entry["level"] == "SEVERE"]
+    assert not errors, errors
+    map_spread, map_drawn = pixel_spread(browser.find_element(By.ID, "map").screenshot_as_png)
+    assert map_spread > 0.02 and map_drawn > 0.02, (map_spread, map_drawn)
