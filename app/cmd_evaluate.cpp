@@ -33,8 +33,16 @@ void require_readable(const std::string& path) {
 int run_evaluate(const EvaluateSettings& settings) {
   require_readable(settings.scenario_path);
   require_readable(settings.plan_path);
-  if (is_fleet_scenario_file(settings.scenario_path) || is_fleet_plan_file(settings.plan_path))
-    return run_fleet_evaluate(settings.scenario_path, settings.plan_path, settings.json);
+  if (is_fleet_scenario_file(settings.scenario_path) || is_fleet_plan_file(settings.plan_path)) {
+    if (!settings.per_slot) return run_fleet_evaluate(settings.scenario_path, settings.plan_path, settings.json);
+    // The per-slot table of a fleet: every device with its own UAV's rates and cache.
+    const FleetScenario fleet = read_fleet_scenario(settings.scenario_path);
+    const FleetPlan plan = read_fleet_plan(settings.plan_path);
+    const FleetEvaluation evaluation = evaluate(fleet, plan);
+    const MissionTimeline timeline = mission_timeline(fleet, plan, evaluation);
+    std::cout << (settings.json ? timeline_to_json_text(timeline) : timeline_to_csv(timeline));
+    return evaluation.valid ? kExitOk : kExitInvalidPlan;
+  }
   const Scenario scenario = read_scenario(settings.scenario_path);
   const Plan plan = read_plan(settings.plan_path);
   check_plan_shape(scenario, plan);
