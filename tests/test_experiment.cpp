@@ -832,6 +832,7 @@ TEST(ExperimentOnScenarioFiles, SeedsThatNameNoFileAreRefused) {
     EXPECT_EQ(error.problems()[0].path, o.experiment_path + ": seeds");
   }
   fs::remove_all(dir);
+}
 
 TEST(Results, TheOldNameOfSubproblemIterationsIsStillRead) {
   // Committed results (docs/results/*.csv) and run folders from before the rename name the

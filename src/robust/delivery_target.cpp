@@ -236,7 +236,7 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
       history.push_back(rec);
     }
     sca_total += r.sca_iterations;
-    subproblem_total += r.ipopt_iterations;
+    subproblem_total += r.subproblem_iterations;
     return r;
   };
 
@@ -258,7 +258,7 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
   auto finish = [&](SolveResult out, const std::string& note) {
     out.history = history;
     out.sca_iterations = sca_total;
-    out.ipopt_iterations = subproblem_total;
+    out.subproblem_iterations = subproblem_total;
     out.solve_s = elapsed();
     out.plan.summary.solve_s = out.solve_s;
     out.plan.summary.iterations = sca_total;
