@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bound/reach.hpp"
+#include "evaluate/tolerance.hpp"
 #include <functional>
 
 #include "lp/linear_program.hpp"
@@ -54,12 +55,12 @@ void check(const Deadline& deadline) {
 constexpr double kMaxNonzeros = 5e6;
 constexpr double kNonzerosPerSecond = 5e4;
 
-// Twice the evaluator's relative tolerance (MODEL.md: 1e-6): every budget, cap and target is
-// loosened by it, so that a plan the evaluator passes by its tolerance is still feasible here.
-constexpr double kTolerance = 2e-6;
-// The evaluator's end-point tolerance (m), and its smallest scales (1 m, 1 bit).
-constexpr double kEndpointToleranceM = 1e-3;
-constexpr double kMinBits = 1.0;
+// Twice the evaluator's relative tolerance: every budget, cap and target is loosened by it, so
+// that a plan the evaluator passes by its tolerance is still feasible here.
+constexpr double kTolerance = 2 * evaluator_tolerance::kRelative;
+// The evaluator's end-point tolerance (m), and its smallest scale of bits (1 bit).
+constexpr double kEndpointToleranceM = evaluator_tolerance::kEndpointM;
+constexpr double kMinBits = evaluator_tolerance::kMinBitsScale;
 constexpr double kBitsPerMbit = 1e6;
 
 // Everything the relaxation needs, computed once from the scenario.

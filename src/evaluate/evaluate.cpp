@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evaluate/tolerance.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/evaluate.hpp"
 
@@ -24,7 +25,7 @@ constexpr double kBitsPerMbit = 1e6;
 // fraction is of size 1, a distance at least 1 m, a number of bits at least 1 bit.
 constexpr double kBandwidthScale = 1.0;
 constexpr double kMinDistanceScaleM = 1.0;
-constexpr double kMinBitsScale = 1.0;
+using evaluator_tolerance::kMinBitsScale;
 // How many violations the text report lists before it only counts the rest.
 constexpr std::size_t kReportedViolations = 50;
 

@@ -13,14 +13,15 @@
 #include <cmath>
 #include <vector>
 
+#include "evaluate/tolerance.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/simulate.hpp"
 
 namespace uavrelay::sim {
 
-// Relative tolerance of the evaluator (docs/MODEL.md), used for "served" and for the cache bound.
-constexpr double kRelativeTolerance = 1e-6;
+// Relative tolerance of the evaluator, used for "served" and for the cache bound.
+constexpr double kRelativeTolerance = evaluator_tolerance::kRelative;
 
 struct FadingLink {
   int slot_index = 0;                  // n - 1

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evaluate/tolerance.hpp"
 #include "model/csv_text.hpp"
 #include "model/file_io.hpp"
 #include "uavrelay/channel.hpp"
@@ -15,9 +16,9 @@ namespace uavrelay {
 
 namespace {
 
-// The evaluator's served rule on bits: S_k - bits <= 1e-6 * max(S_k, 1 bit) (docs/EVALUATOR.md).
+// The evaluator's served rule on bits: S_k - bits <= tolerance * max(S_k, 1 bit) (docs/EVALUATOR.md).
 bool reaches(double bits, double data_bits, double relative_tolerance) {
-  return data_bits - bits <= relative_tolerance * std::max(data_bits, 1.0);
+  return data_bits - bits <= relative_tolerance * std::max(data_bits, evaluator_tolerance::kMinBitsScale);
 }
 
 std::string mbit_text(double bits) {
@@ -67,7 +68,7 @@ std::vector<DeviceState> device_states() {
 
 MissionTimeline mission_timeline(const Scenario& scenario, const Plan& plan, const Evaluation& evaluation) {
   check_plan_shape(scenario, plan);
-  const double tolerance = EvaluationOptions{}.relative_tolerance;
+  const double tolerance = evaluator_tolerance::kRelative;
   const int slots = scenario.slots;
   const PlanRates rates = plan_rates(scenario, plan);
   MissionTimeline timeline;
