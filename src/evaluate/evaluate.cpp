@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evaluate/device_bits.hpp"
 #include "evaluate/tolerance.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/evaluate.hpp"
@@ -198,21 +199,19 @@ void account_device_bits(const Device& device, const std::vector<double>& uplink
                          const std::vector<double>& downlink_bps, double slot_s, DeviceEvaluation& result,
                          std::vector<double>& cache_bits) {
   const std::size_t slots = cache_bits.size();
-  double raw_uplink = 0;
+  device_bits::CollectedBits uplink(device.data_bits);
+  for (std::size_t n = 0; n < slots; ++n)
+    cache_bits[n] += uplink.add(slot_s * uplink_bps[n]);  // rates are zero outside the window
+  const double collected = uplink.collected();  // U_k[N]
+  device_bits::DeliveredBits downlink(collected);
   for (std::size_t n = 0; n < slots; ++n) {
-    raw_uplink += slot_s * uplink_bps[n];  // rates are zero outside the window
-    cache_bits[n] += std::min(device.data_bits, raw_uplink);
+    cache_bits[n] -= downlink.delivered();  // D_k[n-1], with D_k[0] = 0
+    downlink.add(slot_s * downlink_bps[n]);
   }
-  const double collected = std::min(device.data_bits, raw_uplink);  // U_k[N]
-  double raw_downlink = 0;
-  for (std::size_t n = 0; n < slots; ++n) {
-    cache_bits[n] -= std::min(collected, raw_downlink);  // D_k[n-1], with D_k[0] = 0
-    raw_downlink += slot_s * downlink_bps[n];
-  }
-  result.uplink_bits = raw_uplink;
-  result.downlink_bits = raw_downlink;
+  result.uplink_bits = uplink.raw();
+  result.downlink_bits = downlink.raw();
   result.collected_bits = collected;
-  result.delivered_bits = std::min(collected, raw_downlink);  // D_k[N]: over-delivery frees nothing
+  result.delivered_bits = downlink.delivered();  // D_k[N]: over-delivery frees nothing
 }
 
 // Served iff rawU_k[N] >= S_k and rawD_k[N] >= S_k, with the relative tolerance on S_k.

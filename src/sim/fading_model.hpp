@@ -13,6 +13,7 @@
 #include <cmath>
 #include <vector>
 
+#include "evaluate/device_bits.hpp"
 #include "evaluate/tolerance.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
@@ -119,29 +120,30 @@ void FadingModel::run_trial(GainSource& gains, TrialScratch& scratch, TrialOutco
 
   for (int k = 0; k < num_devices(); ++k) {
     const DeviceLinks& device = devices_[k];
-    // Uplink: rawU accumulates; U = min(S, rawU) enters the cache as it grows.
-    double raw_uplink = 0, collected = 0;
+    // Uplink: rawU accumulates; U = min(S, rawU) enters the cache as it grows (slots without
+    // a link earn nothing and are skipped).
+    device_bits::CollectedBits uplink(device.data_bits);
+    double collected = 0;
     for (const FadingLink& link : device.uplink) {
       const double gain = gains.uplink(k, link.slot_index);
       const double snr = random_loop ? gain * link.snr_per_gain_noise_only /
                                            (1.0 + scratch.loop_gain[link.slot_index] * link.interference_to_noise)
                                      : gain * link.snr_per_gain;
-      raw_uplink += link.bits_per_log2 * std::log2(1.0 + snr);
-      const double now_collected = std::min(device.data_bits, raw_uplink);
+      const double now_collected = uplink.add(link.bits_per_log2 * std::log2(1.0 + snr));
       scratch.collected_increment[link.slot_index] += now_collected - collected;
       collected = now_collected;
     }
     // Downlink: rawD accumulates; D = min(U[N], rawD) leaves the cache.
-    double raw_downlink = 0, delivered = 0;
+    device_bits::DeliveredBits downlink(collected);
+    double delivered = 0;
     for (const FadingLink& link : device.downlink) {
       const double gain = gains.downlink(k, link.slot_index);
-      raw_downlink += link.bits_per_log2 * std::log2(1.0 + gain * link.snr_per_gain);
-      const double now_delivered = std::min(collected, raw_downlink);
+      const double now_delivered = downlink.add(link.bits_per_log2 * std::log2(1.0 + gain * link.snr_per_gain));
       scratch.delivered_increment[link.slot_index] += now_delivered - delivered;
       delivered = now_delivered;
     }
-    outcome.uplink_bits[k] = raw_uplink;
-    outcome.downlink_bits[k] = raw_downlink;
+    outcome.uplink_bits[k] = uplink.raw();
+    outcome.downlink_bits[k] = downlink.raw();
   }
 
   // Cache held in slot n: sum_k U_k[n] - sum_k D_k[n-1].

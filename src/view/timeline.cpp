@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evaluate/device_bits.hpp"
 #include "evaluate/tolerance.hpp"
 #include "model/csv_text.hpp"
 #include "model/file_io.hpp"
@@ -91,21 +92,18 @@ MissionTimeline mission_timeline(const Scenario& scenario, const Plan& plan, con
     line.held_bits.resize(slots);
     line.state.resize(slots);
     // The evaluator's sums, in its order: rawU and rawD accumulate slot by slot.
-    double raw_uplink = 0;
+    device_bits::CollectedBits uplink(device.data_bits);
     for (int n = 0; n < slots; ++n) {
       line.uplink_bits[n] = scenario.slot_s * line.uplink_bps[n];
-      raw_uplink += line.uplink_bits[n];
-      line.collected_bits[n] = std::min(device.data_bits, raw_uplink);
+      line.collected_bits[n] = uplink.add(line.uplink_bits[n]);
     }
-    const double collected = line.collected_bits.empty() ? 0.0 : line.collected_bits.back();  // U_k[N]
-    double raw_downlink = 0;
+    device_bits::DeliveredBits downlink(uplink.collected());  // U_k[N]
     std::vector<double> raw_downlink_by_slot(slots);
     for (int n = 0; n < slots; ++n) {
-      line.held_bits[n] = line.collected_bits[n] - std::min(collected, raw_downlink);  // U_k[n] - D_k[n-1]
+      line.held_bits[n] = line.collected_bits[n] - downlink.delivered();  // U_k[n] - D_k[n-1]
       line.downlink_bits[n] = scenario.slot_s * line.downlink_bps[n];
-      raw_downlink += line.downlink_bits[n];
-      raw_downlink_by_slot[n] = raw_downlink;
-      line.delivered_bits[n] = std::min(collected, raw_downlink);
+      line.delivered_bits[n] = downlink.add(line.downlink_bits[n]);
+      raw_downlink_by_slot[n] = downlink.raw();
     }
     // Served devices reach S_k on the downlink by slot N (the evaluator's rule, same tolerance),
     // so at the last slot the "delivered" count is the evaluator's served count.
