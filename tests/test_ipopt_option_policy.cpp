@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sca/ipopt_option_policy.hpp"
+#include "sca/name_value_list.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay {
@@ -23,6 +24,27 @@ void expect_one_problem(const std::string& ipopt_options, const std::string& sta
   const auto bad = problems_of(ipopt_options);
   ASSERT_EQ(bad.size(), 1u) << ipopt_options;
   EXPECT_EQ(bad[0].rfind(start, 0), 0u) << bad[0];
+}
+
+// The one splitter of "name=value,..." that the settings check, the policy and the Ipopt
+// adapter share: the first '=' divides, a trailing comma adds nothing, an empty item is kept.
+TEST(NameValueList, SplitsAtCommasAndTheFirstEquals) {
+  const std::vector<sca::NameValueItem> items = sca::name_value_items("tol=1e-8,,mu_strategy=a=b,bare,");
+  ASSERT_EQ(items.size(), 4u);
+  EXPECT_EQ(items[0].text, "tol=1e-8");
+  EXPECT_TRUE(items[0].has_equals);
+  EXPECT_EQ(items[0].name, "tol");
+  EXPECT_EQ(items[0].value, "1e-8");
+  EXPECT_EQ(items[1].text, "");
+  EXPECT_FALSE(items[1].has_equals);
+  EXPECT_EQ(items[2].name, "mu_strategy");
+  EXPECT_EQ(items[2].value, "a=b");
+  EXPECT_EQ(items[3].text, "bare");
+  EXPECT_FALSE(items[3].has_equals);
+  EXPECT_TRUE(sca::name_value_items("").empty());
+  // The settings check names the bad item, the empty one included.
+  expect_one_problem("tol=1e-8,,max_iter=5", "ipopt_options: expected name=value,name=value (Ipopt options), got \"\"");
+  expect_one_problem("=5", "ipopt_options: expected name=value,name=value (Ipopt options), got \"=5\"");
 }
 
 TEST(IpoptOptionPolicy, OptionsThatWriteOrReadFilesAreRefused) {

@@ -4,6 +4,7 @@
 
 #include "model/text_number.hpp"
 #include "sca/budget.hpp"
+#include "sca/name_value_list.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
@@ -260,15 +261,10 @@ SubproblemOutcome outcome_of(Ipopt::ApplicationReturnStatus s) {
 // string. Returns the first item Ipopt rejects, "" when it accepts them all; an item without
 // '=' is skipped (the syntax is checked by Settings::validate).
 std::string set_extra_options(Ipopt::OptionsList& opt, const std::string& text) {
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t comma = text.find(',', pos);
-    if (comma == std::string::npos) comma = text.size();
-    const std::string item = text.substr(pos, comma - pos);
-    pos = comma + 1;
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos) continue;
-    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+  for (const NameValueItem& item : name_value_items(text)) {
+    if (!item.has_equals) continue;
+    const std::string& name = item.name;
+    const std::string& value = item.value;
     bool accepted = false;
     if (const auto whole = detail::parse_whole(value))
       accepted = opt.SetIntegerValue(name, static_cast<int>(*whole)) ||
@@ -277,7 +273,7 @@ std::string set_extra_options(Ipopt::OptionsList& opt, const std::string& text) 
       accepted = opt.SetNumericValue(name, *real);
     else
       accepted = opt.SetStringValue(name, value);
-    if (!accepted) return item;
+    if (!accepted) return item.text;
   }
   return "";
 }

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "model/text_number.hpp"
+#include "sca/name_value_list.hpp"
 
 namespace uavrelay::sca {
 
@@ -103,15 +104,10 @@ std::vector<std::string> allowed_ipopt_option_names() {
 
 std::vector<InputProblem> ipopt_option_policy_problems(const std::string& options) {
   std::vector<InputProblem> problems;
-  std::size_t pos = 0;
-  while (pos < options.size()) {
-    std::size_t comma = options.find(',', pos);
-    if (comma == std::string::npos) comma = options.size();
-    const std::string item = options.substr(pos, comma - pos);
-    pos = comma + 1;
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos) continue;  // the syntax is the caller's check
-    const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+  for (const NameValueItem& item : name_value_items(options)) {
+    if (!item.has_equals) continue;  // the syntax is the caller's check
+    const std::string& name = item.name;
+    const std::string& value = item.value;
     const std::string field = "ipopt_options." + name;
 
     const AllowedOption* allowed = nullptr;

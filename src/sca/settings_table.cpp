@@ -12,6 +12,7 @@
 #include "model/text_number.hpp"
 #include "sca/ipopt_adapter.hpp"
 #include "sca/ipopt_option_policy.hpp"
+#include "sca/name_value_list.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay {
@@ -173,16 +174,9 @@ Record text(const char* name, std::string Settings::*member, const char* range,
 }
 
 std::string ipopt_options_rule(const std::string& value) {
-  std::size_t pos = 0;
-  while (pos < value.size()) {
-    std::size_t comma = value.find(',', pos);
-    if (comma == std::string::npos) comma = value.size();
-    const std::string item = value.substr(pos, comma - pos);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
-      return "expected name=value,name=value (Ipopt options), got \"" + item + "\" in \"" + value + "\"";
-    pos = comma + 1;
-  }
+  for (const sca::NameValueItem& item : sca::name_value_items(value))
+    if (!item.has_equals || item.name.empty() || item.value.empty())
+      return "expected name=value,name=value (Ipopt options), got \"" + item.text + "\" in \"" + value + "\"";
   return sca::ipopt_options_problem(value);  // names and values, checked by Ipopt itself
 }
 
