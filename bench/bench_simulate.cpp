@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "sim/fading_model.hpp"
+#include "sim/random.hpp"
 
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "experiments/results.hpp"
 #include "test_support.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/evaluate.hpp"

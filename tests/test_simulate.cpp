@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/fading_model.hpp"
+#include "sim/random.hpp"
 #include "test_support.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/plan.hpp"

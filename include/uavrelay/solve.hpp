@@ -2,6 +2,9 @@
 // approximation), each convex subproblem solved by the library's interior-point method (or
 // Ipopt, Settings::backend), and the benchmark schemes of
 // paper Section V by the same engine with some variables fixed.
+// Its definitions are in src/sca/, a file per part rather than one solve.cpp: solver.cpp
+// (solve), settings.cpp (names, statuses, the history CSV), settings_table.cpp (Settings,
+// its table and its validation).
 #pragma once
 
 #include <atomic>

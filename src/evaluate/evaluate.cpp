@@ -138,7 +138,7 @@ void check_entries(const EntryBounds& bounds, const std::vector<double>& values,
 }
 
 // sum_k max(x[k][n], 0) for every slot n. The entries are clipped at 0 as the rates clip them
-// (rates.cpp): a negative entry, reported on its own when beyond its tolerance, earns nothing,
+// (channel.cpp): a negative entry, reported on its own when beyond its tolerance, earns nothing,
 // so it must not free budget for the others either. Summing the signed values would let many
 // entries just above -1e-6 buy a served device no bound allows (docs/BOUND.md relies on this).
 std::vector<double> slot_sums(const Plan& plan, std::vector<double> DevicePlan::*values, int slots) {

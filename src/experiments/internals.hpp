@@ -1,5 +1,5 @@
-// Internals of the experiments (src/experiments/): run ids, shards and atomic files. Private to
-// the library (not installed); the tests include it.
+// Internals of the experiments (src/experiments/): one run in this process, run ids, shards
+// and atomic files. Private to the library (not installed); the tests include it.
 #pragma once
 
 #include <cstdint>
@@ -7,10 +7,16 @@
 #include <utility>
 #include <vector>
 
+#include "experiments/results.hpp"
 #include "model/file_io.hpp"
 #include "uavrelay/experiment.hpp"
 
 namespace uavrelay {
+
+// Runs one run in this process: generate, write run_dir/scenario.json, solve, write
+// run_dir/plan.json (certified plans only), evaluate, write run_dir/result.json (last).
+// Solver failures become a row with their status; only unexpected exceptions escape.
+ResultRow execute_run(const Experiment& experiment, const RunSpec& run, const std::string& run_dir);
 
 // Keeps [A-Za-z0-9.+=-], replaces every other character by '-'.
 std::string sanitize_id_part(const std::string& text);

@@ -15,6 +15,7 @@
 
 #include "evaluate/device_bits.hpp"
 #include "evaluate/tolerance.hpp"
+#include "sim/random.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/simulate.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "uavrelay/simulate.hpp"
+#include "sim/random.hpp"
 
 namespace uavrelay {
 

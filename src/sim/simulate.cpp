@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "sim/fading_model.hpp"
+#include "sim/random.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/simulate.hpp"
 
