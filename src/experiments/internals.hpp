@@ -29,6 +29,16 @@ std::vector<RunSpec> select_shard(const std::vector<RunSpec>& runs, int index, i
 // Parses "I/N" (1 <= I <= N); throws InputError naming the field "shard".
 std::pair<int, int> parse_shard(const std::string& text);
 
+// Shared by the parsing (experiment.cpp) and the runs (experiment_runs.cpp) of an experiment:
+// whether `kv` sets `key`; the problems of an InputError appended once each under `prefix`;
+// the scenario field a name or its alias spells (nullptr: none); and "" when run seed `seed`
+// names one of the experiment's scenario files, else why not.
+bool has_key(const KeyValues& kv, const std::string& key);
+void add_prefixed(std::vector<InputProblem>& out, const std::vector<InputProblem>& problems,
+                  const std::string& prefix);
+const ScenarioField* find_scenario_field(const std::string& name);
+std::string scenario_seed_problem(const Experiment& e, std::uint64_t seed);
+
 // Writes through a temporary file in the same folder and a rename (model/file_io.hpp).
 using file_io::write_file_atomic;
 
