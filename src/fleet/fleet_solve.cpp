@@ -197,6 +197,90 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
   return result;
 }
 
+namespace {
+
+// The fleet bound (a fifth of the time limit at most, as solve() does) into `result`.
+void add_fleet_bound(const FleetScenario& fleet, const Settings& settings, FleetSolveResult& result) {
+  BoundSettings bound_settings;
+  if (settings.time_limit_s > 0)
+    bound_settings.time_limit_s = std::min(bound_settings.time_limit_s, 0.2 * settings.time_limit_s);
+  bound_settings.throughput = settings.objective == Objective::MaxThroughput;
+  const FleetBoundResult fleet_upper = fleet_bound(fleet, settings.duplex, bound_settings);
+  result.upper_bound = fleet_upper.upper_bound;
+  if (bound_settings.throughput) result.throughput_upper_bound_mbit = fleet_upper.throughput_upper_bound_mbit;
+  result.bound_s = fleet_upper.seconds;
+}
+
+// The UAV of a separation violation to re-plan on its straight line: of the pair, the one not
+// yet straight (the one serving fewer; the later one on a tie); -1 when both are straight.
+int uav_to_straighten(const FleetScenario& fleet, const FleetEvaluation& evaluation, const FleetViolation& separation,
+                      const std::vector<UavPart>& parts) {
+  int a = -1, b = -1;
+  for (int m = 0; m < fleet.num_uavs(); ++m) {
+    if (fleet.uavs[m].id == separation.uav) a = m;
+    if (fleet.uavs[m].id == separation.other_uav) b = m;
+  }
+  int chosen = -1;
+  if (!parts[a].straight && !parts[b].straight)
+    chosen = evaluation.uavs[a].served < evaluation.uavs[b].served ? a : b;
+  else if (!parts[a].straight)
+    chosen = a;
+  else if (!parts[b].straight)
+    chosen = b;
+  return chosen;
+}
+
+// The fleet plan of the UAVs' plans, each device's entries where the association puts it.
+FleetPlan assemble_fleet_plan(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
+                              const std::vector<int>& association, const std::vector<UavPart>& parts) {
+  FleetPlan plan = empty_fleet_plan(fleet, settings.duplex);
+  plan.objective = settings.objective;
+  plan.method = to_string(method);
+  plan.association = association;
+  for (int m = 0; m < fleet.num_uavs(); ++m) {
+    plan.uavs[m].trajectory_m = parts[m].plan.trajectory_m;
+    for (std::size_t i = 0; i < parts[m].devices.size(); ++i) {
+      DevicePlan device = parts[m].plan.devices[i];
+      plan.devices[parts[m].devices[i]] = std::move(device);
+    }
+  }
+  return plan;
+}
+
+// A fleet plan the evaluator passed: its summary, the gaps, the status and the message.
+void finish_fleet_result(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
+                         const std::atomic<bool>* stop, SolveStatus status, const std::string& notes, FleetPlan plan,
+                         FleetEvaluation evaluation, FleetSolveResult& result) {
+  int iterations = 0;
+  for (const SolveResult& r : result.per_uav) iterations += r.sca_iterations;
+  plan.summary.served = evaluation.served;
+  plan.summary.served_throughput_mbit = evaluation.served_throughput_bits / 1e6;
+  plan.summary.total_throughput_mbit = evaluation.total_throughput_bits / 1e6;
+  plan.summary.solve_s = result.solve_s;
+  plan.summary.iterations = iterations;
+  result.plan = std::move(plan);
+  result.evaluation = std::move(evaluation);
+  if (result.upper_bound >= 0) result.gap = result.upper_bound - result.evaluation.served;
+  if (result.throughput_upper_bound_mbit >= 0)
+    result.throughput_gap_mbit = result.throughput_upper_bound_mbit - result.evaluation.total_throughput_bits / 1e6;
+  if (stop && stop->load()) status = worse_status(status, SolveStatus::Interrupted);
+  if (settings.objective == Objective::MaxServed && result.gap == 0) status = SolveStatus::Optimal;
+  // As solve(): max-throughput within 1e-5 (relative) of the throughput bound is optimal.
+  if (settings.objective == Objective::MaxThroughput && result.throughput_upper_bound_mbit > 0 &&
+      result.throughput_gap_mbit <= 1e-5 * result.throughput_upper_bound_mbit)
+    status = SolveStatus::Optimal;
+  result.status = status;
+  result.message = std::string(to_string(method)) + ": " + std::to_string(result.evaluation.served) + " of " +
+                   std::to_string(fleet.num_devices()) + " served by " + std::to_string(fleet.num_uavs()) + " UAVs";
+  if (!result.straightened_uavs.empty()) {
+    result.message += "; on their straight line for the separation:";
+    for (const auto& id : result.straightened_uavs) result.message += " " + id;
+  }
+  if (!notes.empty()) result.message += ";" + notes;
+}
+
+}  // namespace
+
 FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
                              const ProgressCallback& progress, const std::atomic<bool>* stop) {
   require_valid(fleet);
@@ -211,18 +295,9 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
   const int num_uavs = fleet.num_uavs();
   const bool has_limit = settings.time_limit_s > 0;
 
-  // The fleet bound first (a fifth of the time limit at most, as solve() does).
-  // With one UAV its own solve computes this very bound (its share is every device).
-  FleetBoundResult fleet_upper;
-  if (settings.compute_bound && num_uavs > 1) {
-    BoundSettings bound_settings;
-    if (has_limit) bound_settings.time_limit_s = std::min(bound_settings.time_limit_s, 0.2 * settings.time_limit_s);
-    bound_settings.throughput = settings.objective == Objective::MaxThroughput;
-    fleet_upper = fleet_bound(fleet, settings.duplex, bound_settings);
-    result.upper_bound = fleet_upper.upper_bound;
-    if (bound_settings.throughput) result.throughput_upper_bound_mbit = fleet_upper.throughput_upper_bound_mbit;
-    result.bound_s = fleet_upper.seconds;
-  }
+  // The fleet bound first. With one UAV its own solve computes this very bound (its share is
+  // every device).
+  if (settings.compute_bound && num_uavs > 1) add_fleet_bound(fleet, settings, result);
 
   const std::vector<int> association = partition_devices(fleet);
   std::vector<UavPart> parts(num_uavs);
@@ -287,20 +362,7 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
     result.per_uav[m] = std::move(r);
   }
 
-  auto assemble = [&]() {
-    FleetPlan plan = empty_fleet_plan(fleet, settings.duplex);
-    plan.objective = settings.objective;
-    plan.method = to_string(method);
-    plan.association = association;
-    for (int m = 0; m < num_uavs; ++m) {
-      plan.uavs[m].trajectory_m = parts[m].plan.trajectory_m;
-      for (std::size_t i = 0; i < parts[m].devices.size(); ++i) {
-        DevicePlan device = parts[m].plan.devices[i];
-        plan.devices[parts[m].devices[i]] = std::move(device);
-      }
-    }
-    return plan;
-  };
+  auto assemble = [&]() { return assemble_fleet_plan(fleet, method, settings, association, parts); };
 
   FleetPlan plan = assemble();
   FleetEvaluation evaluation = evaluate(fleet, plan);
@@ -310,18 +372,7 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
     const auto separation = std::find_if(evaluation.violations.begin(), evaluation.violations.end(),
                                          [](const FleetViolation& v) { return v.constraint == "separation"; });
     if (separation == evaluation.violations.end()) break;
-    int a = -1, b = -1;
-    for (int m = 0; m < num_uavs; ++m) {
-      if (fleet.uavs[m].id == separation->uav) a = m;
-      if (fleet.uavs[m].id == separation->other_uav) b = m;
-    }
-    int chosen = -1;
-    if (!parts[a].straight && !parts[b].straight)
-      chosen = evaluation.uavs[a].served < evaluation.uavs[b].served ? a : b;
-    else if (!parts[a].straight)
-      chosen = a;
-    else if (!parts[b].straight)
-      chosen = b;
+    const int chosen = uav_to_straighten(fleet, evaluation, *separation, parts);
     if (chosen < 0) break;  // both on their straight lines: nothing left to repair with
     const Scenario sub = uav_subscenario(fleet, chosen, parts[chosen].devices);
     parts[chosen].plan = plan_straight(chosen, sub, single_method == Method::FixedResources, num_uavs - 1);
@@ -344,32 +395,7 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
     result.evaluation = std::move(evaluation);
     return result;
   }
-  int iterations = 0;
-  for (const SolveResult& r : result.per_uav) iterations += r.sca_iterations;
-  plan.summary.served = evaluation.served;
-  plan.summary.served_throughput_mbit = evaluation.served_throughput_bits / 1e6;
-  plan.summary.total_throughput_mbit = evaluation.total_throughput_bits / 1e6;
-  plan.summary.solve_s = result.solve_s;
-  plan.summary.iterations = iterations;
-  result.plan = std::move(plan);
-  result.evaluation = std::move(evaluation);
-  if (result.upper_bound >= 0) result.gap = result.upper_bound - result.evaluation.served;
-  if (result.throughput_upper_bound_mbit >= 0)
-    result.throughput_gap_mbit = result.throughput_upper_bound_mbit - result.evaluation.total_throughput_bits / 1e6;
-  if (stop && stop->load()) status = worse_status(status, SolveStatus::Interrupted);
-  if (settings.objective == Objective::MaxServed && result.gap == 0) status = SolveStatus::Optimal;
-  // As solve(): max-throughput within 1e-5 (relative) of the throughput bound is optimal.
-  if (settings.objective == Objective::MaxThroughput && result.throughput_upper_bound_mbit > 0 &&
-      result.throughput_gap_mbit <= 1e-5 * result.throughput_upper_bound_mbit)
-    status = SolveStatus::Optimal;
-  result.status = status;
-  result.message = std::string(to_string(method)) + ": " + std::to_string(result.evaluation.served) + " of " +
-                   std::to_string(fleet.num_devices()) + " served by " + std::to_string(num_uavs) + " UAVs";
-  if (!result.straightened_uavs.empty()) {
-    result.message += "; on their straight line for the separation:";
-    for (const auto& id : result.straightened_uavs) result.message += " " + id;
-  }
-  if (!notes.empty()) result.message += ";" + notes;
+  finish_fleet_result(fleet, method, settings, stop, status, notes, std::move(plan), std::move(evaluation), result);
   return result;
 }
 
