@@ -193,6 +193,308 @@ SimulationResult certify_delivery(const Scenario& scenario, Plan& plan, double t
   return simulation;
 }
 
+namespace {
+
+// One call of solve_with_delivery_target: the inner solves (their history and counts
+// renumbered over the whole loop), the candidates, and the record the plan carries
+// (Plan::delivery_json). The stages of run() are its member functions.
+class DeliveryLoop {
+ public:
+  DeliveryLoop(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
+               const std::atomic<bool>* stop)
+      : scenario_(scenario),
+        settings_(settings),
+        progress_(progress),
+        stop_(stop),
+        target_(settings.delivery_target),
+        limit_(settings.time_limit_s),
+        t0_(Clock::now()) {}
+
+  SolveResult run(const Plan* start);
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  bool stopped() const { return stop_ != nullptr && stop_->load(); }
+  SolveResult run_solve(const Scenario& sc, Settings inner, const Plan* inner_start);
+  SolveResult finish(SolveResult out, const std::string& note);
+  Candidate make_candidate(int solve_index, const std::vector<double>& margins, SolveResult r,
+                           const Plan& inflated_plan);
+  std::vector<double> raise_margins(const Candidate& c, bool first) const;
+  bool solve_inflated(int solve_index, const Settings& inner);
+  void solve_uniform_margin();
+  void margin_loop();
+  void max_throughput_pass();
+  SolveResult chosen_result(const SolveResult& nominal) const;
+
+  const Scenario& scenario_;
+  const Settings& settings_;
+  const ProgressCallback& progress_;
+  const std::atomic<bool>* stop_;
+  const double target_;
+  const double limit_;
+  const Clock::time_point t0_;
+
+  std::vector<IterationRecord> history_;
+  int sca_total_ = 0, subproblem_total_ = 0;
+  Json record_;
+  Json candidates_json_ = Json::array();
+  std::string stop_reason_;
+  std::vector<double> margins_;  // of the solve in progress
+  Candidate best_, latest_candidate_;
+  bool hit_time_limit_ = false;
+  double aim_ = 0;
+};
+
+// Inner solves: the nominal solver, progress renumbered over the whole loop.
+SolveResult DeliveryLoop::run_solve(const Scenario& sc, Settings inner, const Plan* inner_start) {
+  inner.delivery_target = 0;
+  const int iteration_offset = static_cast<int>(history_.size());
+  const double time_offset = elapsed();
+  ProgressCallback renumbered;
+  if (progress_)
+    renumbered = [this, iteration_offset, time_offset](const IterationRecord& r) {
+      IterationRecord copy = r;
+      copy.iteration += iteration_offset;
+      copy.elapsed_s += time_offset;
+      progress_(copy);
+    };
+  SolveResult r = solve(sc, inner, renumbered, inner_start, stop_);
+  for (IterationRecord rec : r.history) {
+    rec.iteration += iteration_offset;
+    rec.elapsed_s += time_offset;
+    history_.push_back(rec);
+  }
+  sca_total_ += r.sca_iterations;
+  subproblem_total_ += r.subproblem_iterations;
+  return r;
+}
+
+SolveResult DeliveryLoop::finish(SolveResult out, const std::string& note) {
+  out.history = history_;
+  out.sca_iterations = sca_total_;
+  out.subproblem_iterations = subproblem_total_;
+  out.solve_s = elapsed();
+  out.plan.summary.solve_s = out.solve_s;
+  out.plan.summary.iterations = sca_total_;
+  record_["candidates"] = candidates_json_;
+  record_["stopped"] = stop_reason_;
+  out.delivery_json = record_.dump();
+  if (!note.empty()) out.message += "; " + note;
+  return out;
+}
+
+Candidate DeliveryLoop::make_candidate(int solve_index, const std::vector<double>& margins, SolveResult r,
+                                       const Plan& inflated_plan) {
+  Candidate c;
+  c.solve = solve_index;
+  c.margins = margins;
+  c.inflated_plan = inflated_plan;
+  c.simulation = certify_delivery(scenario_, r.plan, target_, settings_);
+  c.guaranteed = *r.plan.summary.guaranteed;
+  c.expected_devices = *r.plan.summary.expected_delivered_devices;
+  c.expected_mbit = *r.plan.summary.expected_delivered_mbit;
+  c.result = std::move(r);
+  Json j;
+  j["solve"] = solve_index;
+  j["status"] = to_string(c.result.status);
+  j["served"] = c.result.evaluation.served;
+  j["guaranteed"] = c.guaranteed;
+  j["expected_delivered_devices"] = c.expected_devices;
+  j["expected_delivered_mbit"] = c.expected_mbit;
+  j["margins"] = number_array(margins);
+  candidates_json_.push_back(j);
+  return c;
+}
+
+// Margins from a candidate's simulation: every served device below the aim is raised to the
+// inflation the normal model says it needs (calibrated by its simulated probability), at
+// least kMinStep more than before. Devices the candidate does not serve keep theirs, except
+// after the nominal plan, where they start at the median of the raised ones.
+std::vector<double> DeliveryLoop::raise_margins(const Candidate& c, bool first) const {
+  const int num_devices = scenario_.num_devices();
+  std::vector<double> next = margins_;
+  std::vector<double> raised;
+  for (int k = 0; k < num_devices; ++k) {
+    const DevicePlan& d = c.result.plan.devices[k];
+    // Below the aim, not merely below P: a device raised only until its bound passes on this
+    // sample would be fitted to the sample's noise (and fail on another seed half the time).
+    if (!d.served || d.delivery->probability >= aim_) continue;
+    const double x = needed_inflation(c.simulation.devices[k], c.simulation.trials, aim_);
+    const double inflation = std::min(kMaxInflation, std::max(x, (1.0 + margins_[k]) * (1.0 + kMinStep)));
+    next[k] = inflation - 1.0;
+    raised.push_back(next[k]);
+  }
+  if (first && !raised.empty()) {
+    std::vector<double> sorted = raised;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    for (int k = 0; k < num_devices; ++k)
+      if (!c.result.plan.devices[k].served) next[k] = median;
+  }
+  return next;
+}
+
+// One solve with the sizes inflated by margins_, its plan on the real scenario certified into
+// latest_candidate_; false (and why in stop_reason_) when it gives no such plan.
+bool DeliveryLoop::solve_inflated(int solve_index, const Settings& inner) {
+  const Scenario inflated = inflated_scenario(scenario_, margins_);
+  SolveResult r = run_solve(inflated, inner, nullptr);
+  if (!has_certified_plan(r.status)) {
+    stop_reason_ = "solve " + std::to_string(solve_index) + " found no certified plan (" + to_string(r.status) + ")";
+    return false;
+  }
+  const Plan inflated_plan = r.plan;
+  r.plan = plan_for_real_scenario(scenario_, std::move(r.plan));
+  r.evaluation = evaluate(scenario_, r.plan);
+  if (!r.evaluation.valid) {  // cannot happen (docs/ALGORITHM.md); never return such a plan
+    stop_reason_ = "solve " + std::to_string(solve_index) + ": its plan does not pass the evaluator on the real scenario";
+    return false;
+  }
+  set_summary(r.plan, r.evaluation);
+  latest_candidate_ = make_candidate(solve_index, margins_, std::move(r), inflated_plan);
+  return true;
+}
+
+// The uniform-margin yardstick: one solve with every size inflated alike; it is the result
+// whatever it guarantees (it is measured against the loop, not a candidate of it).
+void DeliveryLoop::solve_uniform_margin() {
+  Settings inner = settings_;
+  if (limit_ > 0) inner.time_limit_s = std::max(0.5, limit_ - elapsed() - 1.0);
+  margins_.assign(scenario_.num_devices(), settings_.delivery_uniform_margin);
+  if (solve_inflated(2, inner)) {
+    best_ = latest_candidate_;
+    stop_reason_ = "delivery_robust = false: one plan for the uniform margin, certified";
+  } else {
+    stop_reason_ += "; kept the nominal plan";
+  }
+}
+
+// The margin loop: raise the margins of the devices below the aim and solve again, keeping
+// the best candidate, until no margin changes, the solves or the time run out, or a stop.
+void DeliveryLoop::margin_loop() {
+  std::vector<double> next = raise_margins(best_, true);
+  for (int solve_index = 2;; ++solve_index) {
+    if (next == margins_) {
+      stop_reason_ = "every device served reaches the aim (no margin changed)";
+      break;
+    }
+    if (solve_index > settings_.delivery_max_solves) {
+      stop_reason_ = "delivery_max_solves reached";
+      break;
+    }
+    if (stopped()) {
+      stop_reason_ = "stop requested";
+      break;
+    }
+    // Each solve gets what is left of the limit, less a second for the simulation.
+    Settings inner = settings_;
+    inner.objective = Objective::MaxServed;
+    inner.min_served = -1;
+    if (limit_ > 0) {
+      const double left = limit_ - elapsed() - 1.0;
+      if (left < 0.5) {
+        stop_reason_ = "time limit";
+        hit_time_limit_ = true;
+        break;
+      }
+      inner.time_limit_s = left;
+    }
+    margins_ = next;
+    if (!solve_inflated(solve_index, inner)) break;
+    if (better(latest_candidate_, best_)) best_ = latest_candidate_;
+    next = raise_margins(latest_candidate_, false);
+  }
+}
+
+// ---- max-throughput: the most data, at the chosen plan's served set for its sizes ----
+void DeliveryLoop::max_throughput_pass() {
+  Settings inner = settings_;
+  inner.objective = Objective::MaxThroughput;
+  inner.min_served = best_.inflated_plan.summary.served;
+  inner.allow_fewer = true;
+  if (limit_ > 0) inner.time_limit_s = limit_ - elapsed() - 1.0;
+  const Scenario inflated = inflated_scenario(scenario_, best_.margins);
+  SolveResult r = run_solve(inflated, inner, &best_.inflated_plan);
+  if (!has_certified_plan(r.status)) return;
+  const Plan inflated_plan = r.plan;
+  r.plan = plan_for_real_scenario(scenario_, std::move(r.plan));
+  r.evaluation = evaluate(scenario_, r.plan);
+  if (!r.evaluation.valid) return;
+  set_summary(r.plan, r.evaluation);
+  Candidate c = make_candidate(static_cast<int>(candidates_json_.size()) + 1, best_.margins, std::move(r), inflated_plan);
+  if (c.guaranteed >= best_.guaranteed && c.expected_mbit > best_.expected_mbit) best_ = std::move(c);
+}
+
+// The chosen candidate's result with the nominal solve's bounds (of the real scenario: no
+// plan serves, so guarantees, more) and its status.
+SolveResult DeliveryLoop::chosen_result(const SolveResult& nominal) const {
+  const int upper_bound = nominal.upper_bound;
+  SolveResult out = best_.result;
+  if (settings_.objective == Objective::MaxThroughput) out.plan.objective = Objective::MaxThroughput;
+  out.upper_bound = upper_bound;
+  out.bound_method = nominal.bound_method;
+  out.bound_s = nominal.bound_s;
+  out.gap = upper_bound >= 0 ? upper_bound - out.evaluation.served : -1;
+  if (settings_.objective == Objective::MaxServed || best_.solve > 1) {
+    out.throughput_upper_bound_mbit = nominal.throughput_upper_bound_mbit;
+    out.throughput_gap_mbit = nominal.throughput_upper_bound_mbit >= 0
+                                  ? nominal.throughput_upper_bound_mbit - out.evaluation.total_throughput_bits / 1e6
+                                  : -1;
+  }
+  // Optimal only when proven for what is maximized: a plan guaranteeing the upper bound's count.
+  if (out.status == SolveStatus::Optimal && !(upper_bound >= 0 && best_.guaranteed >= upper_bound))
+    out.status = SolveStatus::Converged;
+  if (hit_time_limit_ && out.status != SolveStatus::Optimal) out.status = SolveStatus::TimeLimit;
+  if (stopped() && has_certified_plan(out.status)) out.status = SolveStatus::Interrupted;
+  return out;
+}
+
+SolveResult DeliveryLoop::run(const Plan* start) {
+  // ---- The nominal plan: always a candidate ----
+  Settings nominal_settings = settings_;
+  if (limit_ > 0) nominal_settings.time_limit_s = settings_.delivery_robust ? 0.4 * limit_ : limit_;
+  SolveResult nominal = run_solve(scenario_, nominal_settings, start);
+  record_["target"] = target_;
+  record_["confidence"] = "Wilson 95 % lower bound >= target";
+  record_["trials"] = settings_.delivery_trials;
+  record_["seed"] = settings_.delivery_seed;
+  record_["rician_k"] = scenario_.rician_k;
+  record_["loop_fading"] = settings_.delivery_loop_fading;
+  record_["robust"] = settings_.delivery_robust;
+  if (!has_certified_plan(nominal.status)) {
+    stop_reason_ = "the nominal solve found no certified plan";
+    return finish(nominal, "no delivery certificate");
+  }
+
+  margins_.assign(scenario_.num_devices(), 0.0);
+  Plan nominal_plan = nominal.plan;
+  best_ = make_candidate(1, margins_, nominal, nominal_plan);
+  const int nominal_guaranteed = best_.guaranteed;
+  aim_ = delivery_aim(target_, settings_.delivery_trials);
+  record_["aim"] = aim_;
+
+  if (!settings_.delivery_robust && settings_.delivery_uniform_margin > 0)
+    solve_uniform_margin();
+  else if (!settings_.delivery_robust)
+    stop_reason_ = "delivery_robust = false: the nominal plan, certified";
+  else
+    margin_loop();
+  if (settings_.delivery_robust && settings_.objective == Objective::MaxThroughput && best_.solve > 1 && !stopped() &&
+      !(limit_ > 0 && limit_ - elapsed() < 1.5))
+    max_throughput_pass();
+
+  SolveResult out = chosen_result(nominal);
+  record_["chosen"] = best_.solve;
+  record_["nominal_guaranteed"] = nominal_guaranteed;
+  std::ostringstream note;
+  note << "delivery target " << target_ << ": " << best_.guaranteed << " guaranteed (nominal plan "
+       << nominal_guaranteed << "), plan of solve " << best_.solve << " of " << candidates_json_.size() << "; "
+       << stop_reason_;
+  return finish(std::move(out), note.str());
+}
+
+}  // namespace
+
 SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings& settings,
                                        const ProgressCallback& progress, const Plan* start,
                                        const std::atomic<bool>* stop) {
@@ -208,244 +510,7 @@ SolveResult solve_with_delivery_target(const Scenario& scenario, const Settings&
     throw InputError({{"delivery_uniform_margin", "applies with delivery_robust = false only (the margin loop "
                                                    "chooses its own margins), got " +
                                                        std::to_string(settings.delivery_uniform_margin)}});
-  const double target = settings.delivery_target;
-  const auto t0 = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  const double limit = settings.time_limit_s;
-  auto stopped = [&] { return stop != nullptr && stop->load(); };
-
-  // Inner solves: the nominal solver, progress renumbered over the whole loop.
-  std::vector<IterationRecord> history;
-  int sca_total = 0, subproblem_total = 0;
-  auto run_solve = [&](const Scenario& sc, Settings inner, const Plan* inner_start) {
-    inner.delivery_target = 0;
-    const int iteration_offset = static_cast<int>(history.size());
-    const double time_offset = elapsed();
-    ProgressCallback renumbered;
-    if (progress)
-      renumbered = [&, iteration_offset, time_offset](const IterationRecord& r) {
-        IterationRecord copy = r;
-        copy.iteration += iteration_offset;
-        copy.elapsed_s += time_offset;
-        progress(copy);
-      };
-    SolveResult r = solve(sc, inner, renumbered, inner_start, stop);
-    for (IterationRecord rec : r.history) {
-      rec.iteration += iteration_offset;
-      rec.elapsed_s += time_offset;
-      history.push_back(rec);
-    }
-    sca_total += r.sca_iterations;
-    subproblem_total += r.subproblem_iterations;
-    return r;
-  };
-
-  // ---- The nominal plan: always a candidate ----
-  Settings nominal_settings = settings;
-  if (limit > 0) nominal_settings.time_limit_s = settings.delivery_robust ? 0.4 * limit : limit;
-  SolveResult nominal = run_solve(scenario, nominal_settings, start);
-  Json record;
-  record["target"] = target;
-  record["confidence"] = "Wilson 95 % lower bound >= target";
-  record["trials"] = settings.delivery_trials;
-  record["seed"] = settings.delivery_seed;
-  record["rician_k"] = scenario.rician_k;
-  record["loop_fading"] = settings.delivery_loop_fading;
-  record["robust"] = settings.delivery_robust;
-  Json candidates_json = Json::array();
-  std::string stop_reason;
-
-  auto finish = [&](SolveResult out, const std::string& note) {
-    out.history = history;
-    out.sca_iterations = sca_total;
-    out.subproblem_iterations = subproblem_total;
-    out.solve_s = elapsed();
-    out.plan.summary.solve_s = out.solve_s;
-    out.plan.summary.iterations = sca_total;
-    record["candidates"] = candidates_json;
-    record["stopped"] = stop_reason;
-    out.delivery_json = record.dump();
-    if (!note.empty()) out.message += "; " + note;
-    return out;
-  };
-  if (!has_certified_plan(nominal.status)) {
-    stop_reason = "the nominal solve found no certified plan";
-    return finish(nominal, "no delivery certificate");
-  }
-
-  auto make_candidate = [&](int solve_index, const std::vector<double>& margins, SolveResult r,
-                            const Plan& inflated_plan) {
-    Candidate c;
-    c.solve = solve_index;
-    c.margins = margins;
-    c.inflated_plan = inflated_plan;
-    c.simulation = certify_delivery(scenario, r.plan, target, settings);
-    c.guaranteed = *r.plan.summary.guaranteed;
-    c.expected_devices = *r.plan.summary.expected_delivered_devices;
-    c.expected_mbit = *r.plan.summary.expected_delivered_mbit;
-    c.result = std::move(r);
-    Json j;
-    j["solve"] = solve_index;
-    j["status"] = to_string(c.result.status);
-    j["served"] = c.result.evaluation.served;
-    j["guaranteed"] = c.guaranteed;
-    j["expected_delivered_devices"] = c.expected_devices;
-    j["expected_delivered_mbit"] = c.expected_mbit;
-    j["margins"] = number_array(margins);
-    candidates_json.push_back(j);
-    return c;
-  };
-
-  const int num_devices = scenario.num_devices();
-  std::vector<double> margins(num_devices, 0.0);
-  Plan nominal_plan = nominal.plan;
-  Candidate best = make_candidate(1, margins, nominal, nominal_plan);
-  const int nominal_guaranteed = best.guaranteed;
-  const int upper_bound = nominal.upper_bound;  // of the real scenario: no plan serves, so guarantees, more
-
-  // Margins from a candidate's simulation: every served device below the aim is raised to the
-  // inflation the normal model says it needs (calibrated by its simulated probability), at
-  // least kMinStep more than before. Devices the candidate does not serve keep theirs, except
-  // after the nominal plan, where they start at the median of the raised ones.
-  const double aim = delivery_aim(target, settings.delivery_trials);
-  record["aim"] = aim;
-  auto raise_margins = [&](const Candidate& c, bool first) {
-    std::vector<double> next = margins;
-    std::vector<double> raised;
-    for (int k = 0; k < num_devices; ++k) {
-      const DevicePlan& d = c.result.plan.devices[k];
-      // Below the aim, not merely below P: a device raised only until its bound passes on this
-      // sample would be fitted to the sample's noise (and fail on another seed half the time).
-      if (!d.served || d.delivery->probability >= aim) continue;
-      const double x = needed_inflation(c.simulation.devices[k], c.simulation.trials, aim);
-      const double inflation = std::min(kMaxInflation, std::max(x, (1.0 + margins[k]) * (1.0 + kMinStep)));
-      next[k] = inflation - 1.0;
-      raised.push_back(next[k]);
-    }
-    if (first && !raised.empty()) {
-      std::vector<double> sorted = raised;
-      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-      const double median = sorted[sorted.size() / 2];
-      for (int k = 0; k < num_devices; ++k)
-        if (!c.result.plan.devices[k].served) next[k] = median;
-    }
-    return next;
-  };
-
-  bool hit_time_limit = false;
-  Candidate latest_candidate;
-  // The uniform-margin yardstick: one solve with every size inflated alike; it is the result
-  // whatever it guarantees (it is measured against the loop, not a candidate of it).
-  auto solve_inflated = [&](int solve_index, const Settings& inner) -> bool {
-    const Scenario inflated = inflated_scenario(scenario, margins);
-    SolveResult r = run_solve(inflated, inner, nullptr);
-    if (!has_certified_plan(r.status)) {
-      stop_reason = "solve " + std::to_string(solve_index) + " found no certified plan (" + to_string(r.status) + ")";
-      return false;
-    }
-    const Plan inflated_plan = r.plan;
-    r.plan = plan_for_real_scenario(scenario, std::move(r.plan));
-    r.evaluation = evaluate(scenario, r.plan);
-    if (!r.evaluation.valid) {  // cannot happen (docs/ALGORITHM.md); never return such a plan
-      stop_reason = "solve " + std::to_string(solve_index) + ": its plan does not pass the evaluator on the real scenario";
-      return false;
-    }
-    set_summary(r.plan, r.evaluation);
-    latest_candidate = make_candidate(solve_index, margins, std::move(r), inflated_plan);
-    return true;
-  };
-  if (!settings.delivery_robust && settings.delivery_uniform_margin > 0) {
-    Settings inner = settings;
-    if (limit > 0) inner.time_limit_s = std::max(0.5, limit - elapsed() - 1.0);
-    margins.assign(num_devices, settings.delivery_uniform_margin);
-    if (solve_inflated(2, inner)) {
-      best = latest_candidate;
-      stop_reason = "delivery_robust = false: one plan for the uniform margin, certified";
-    } else {
-      stop_reason += "; kept the nominal plan";
-    }
-  } else if (!settings.delivery_robust) {
-    stop_reason = "delivery_robust = false: the nominal plan, certified";
-  } else {
-    std::vector<double> next = raise_margins(best, true);
-    for (int solve_index = 2;; ++solve_index) {
-      if (next == margins) {
-        stop_reason = "every device served reaches the aim (no margin changed)";
-        break;
-      }
-      if (solve_index > settings.delivery_max_solves) {
-        stop_reason = "delivery_max_solves reached";
-        break;
-      }
-      if (stopped()) {
-        stop_reason = "stop requested";
-        break;
-      }
-      // Each solve gets what is left of the limit, less a second for the simulation.
-      Settings inner = settings;
-      inner.objective = Objective::MaxServed;
-      inner.min_served = -1;
-      if (limit > 0) {
-        const double left = limit - elapsed() - 1.0;
-        if (left < 0.5) {
-          stop_reason = "time limit";
-          hit_time_limit = true;
-          break;
-        }
-        inner.time_limit_s = left;
-      }
-      margins = next;
-      if (!solve_inflated(solve_index, inner)) break;
-      if (better(latest_candidate, best)) best = latest_candidate;
-      next = raise_margins(latest_candidate, false);
-    }
-  }
-
-  // ---- max-throughput: the most data, at the chosen plan's served set for its sizes ----
-  if (settings.delivery_robust && settings.objective == Objective::MaxThroughput && best.solve > 1 && !stopped() &&
-      !(limit > 0 && limit - elapsed() < 1.5)) {
-    Settings inner = settings;
-    inner.objective = Objective::MaxThroughput;
-    inner.min_served = best.inflated_plan.summary.served;
-    inner.allow_fewer = true;
-    if (limit > 0) inner.time_limit_s = limit - elapsed() - 1.0;
-    const Scenario inflated = inflated_scenario(scenario, best.margins);
-    SolveResult r = run_solve(inflated, inner, &best.inflated_plan);
-    if (has_certified_plan(r.status)) {
-      const Plan inflated_plan = r.plan;
-      r.plan = plan_for_real_scenario(scenario, std::move(r.plan));
-      r.evaluation = evaluate(scenario, r.plan);
-      if (r.evaluation.valid) {
-        set_summary(r.plan, r.evaluation);
-        Candidate c = make_candidate(static_cast<int>(candidates_json.size()) + 1, best.margins, std::move(r), inflated_plan);
-        if (c.guaranteed >= best.guaranteed && c.expected_mbit > best.expected_mbit) best = std::move(c);
-      }
-    }
-  }
-
-  SolveResult out = std::move(best.result);
-  if (settings.objective == Objective::MaxThroughput) out.plan.objective = Objective::MaxThroughput;
-  out.upper_bound = upper_bound;
-  out.bound_method = nominal.bound_method;
-  out.bound_s = nominal.bound_s;
-  out.gap = upper_bound >= 0 ? upper_bound - out.evaluation.served : -1;
-  if (settings.objective == Objective::MaxServed || best.solve > 1) {
-    out.throughput_upper_bound_mbit = nominal.throughput_upper_bound_mbit;
-    out.throughput_gap_mbit = nominal.throughput_upper_bound_mbit >= 0
-                                  ? nominal.throughput_upper_bound_mbit - out.evaluation.total_throughput_bits / 1e6
-                                  : -1;
-  }
-  // Optimal only when proven for what is maximized: a plan guaranteeing the upper bound's count.
-  if (out.status == SolveStatus::Optimal && !(upper_bound >= 0 && best.guaranteed >= upper_bound))
-    out.status = SolveStatus::Converged;
-  if (hit_time_limit && out.status != SolveStatus::Optimal) out.status = SolveStatus::TimeLimit;
-  if (stopped() && has_certified_plan(out.status)) out.status = SolveStatus::Interrupted;
-  record["chosen"] = best.solve;
-  record["nominal_guaranteed"] = nominal_guaranteed;
-  std::ostringstream note;
-  note << "delivery target " << target << ": " << best.guaranteed << " guaranteed (nominal plan " << nominal_guaranteed
-       << "), plan of solve " << best.solve << " of " << candidates_json.size() << "; " << stop_reason;
-  return finish(std::move(out), note.str());
+  return DeliveryLoop(scenario, settings, progress, stop).run(start);
 }
 
 }  // namespace uavrelay
