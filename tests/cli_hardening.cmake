@@ -3,29 +3,11 @@
 # from the tiny scenario or the tiny experiment, runs uavrelay and checks the exit code and the
 # output. Every script prints what it saw, so a failing case shows what happened.
 
-set(_hardening_work ${CMAKE_CURRENT_BINARY_DIR}/cli_hardening)
-file(MAKE_DIRECTORY ${_hardening_work})
-
+# The shared runner and prelude are in shell_cases.cmake.
 function(uavrelay_hardening_test name script)
-  add_test(NAME cli_hardening_${name}
-           COMMAND sh -c "set -u\n${script}" ${UAVRELAY_CLI_EXE} ${UAVRELAY_SCENARIOS}/example-tiny.json
-                   ${UAVRELAY_FIXTURES}/tiny-zero.plan.json ${_hardening_work}/${name}
-                   ${UAVRELAY_FIXTURES}/tiny-experiment.json)
-  set_tests_properties(cli_hardening_${name} PROPERTIES TIMEOUT 120)
+  uavrelay_shell_case(hardening ${name} "${script}")
 endfunction()
-
-# `expect CODE REGEX cmd...` runs cmd (output in $w/out) and checks both.
-set(_hardening_prelude [=[
-exe=$0; tiny=$1; zero=$2; w=$3; experiment=$4
-rm -rf "$w"; mkdir -p "$w"
-expect() {
-  code=$1; regex=$2; shift 2
-  "$@" > "$w/out" 2>&1; rc=$?
-  cat "$w/out"
-  [ "$rc" -eq "$code" ] || { echo "FAIL: exit $rc, expected $code: $*"; exit 1; }
-  grep -Eq -- "$regex" "$w/out" || { echo "FAIL: output does not match /$regex/: $*"; exit 1; }
-}
-]=])
+set(_hardening_prelude "${UAVRELAY_SHELL_PRELUDE}")
 
 # `--run ""` used to run the whole experiment (exit 0); every other unknown id exits 2.
 uavrelay_hardening_test(sweep_run_empty "${_hardening_prelude}

@@ -3,30 +3,13 @@
 # from the tiny scenario, runs uavrelay and checks the exit code and the output itself.
 # Every script prints what it saw, so a failing case shows what happened.
 
-set(_hostile_work ${CMAKE_CURRENT_BINARY_DIR}/cli_hostile)
-file(MAKE_DIRECTORY ${_hostile_work})
-
-# uavrelay_hostile_test(name script): the script gets $0 = the CLI, $1 = the tiny scenario,
-# $2 = its all-zero plan, $3 = a work folder of its own, $4 = the tiny experiment.
+# The shared runner and prelude are in shell_cases.cmake; the hostile cases add with_deep.
 function(uavrelay_hostile_test name script)
-  add_test(NAME cli_hostile_${name}
-           COMMAND sh -c "set -u\n${script}" ${UAVRELAY_CLI_EXE} ${UAVRELAY_SCENARIOS}/example-tiny.json
-                   ${UAVRELAY_FIXTURES}/tiny-zero.plan.json ${_hostile_work}/${name}
-                   ${UAVRELAY_FIXTURES}/tiny-experiment.json)
-  set_tests_properties(cli_hostile_${name} PROPERTIES TIMEOUT 120)
+  uavrelay_shell_case(hostile ${name} "${script}")
 endfunction()
 
-# Shared shell pieces: `expect CODE REGEX cmd...` runs cmd (output in $w/out) and checks both.
-set(_hostile_prelude [=[
-exe=$0; tiny=$1; zero=$2; w=$3; experiment=$4
-rm -rf "$w"; mkdir -p "$w"
-expect() {
-  code=$1; regex=$2; shift 2
-  "$@" > "$w/out" 2>&1; rc=$?
-  cat "$w/out"
-  [ "$rc" -eq "$code" ] || { echo "FAIL: exit $rc, expected $code: $*"; exit 1; }
-  grep -Eq -- "$regex" "$w/out" || { echo "FAIL: output does not match /$regex/: $*"; exit 1; }
-}
+set(_hostile_prelude "${UAVRELAY_SHELL_PRELUDE}")
+string(APPEND _hostile_prelude [=[
 # with_deep IN KEY PREFIX OUT: IN with the literal text KEY replaced by PREFIX and 131072
 # levels of [ ] (nlohmann copies values recursively: this used to overflow the stack).
 with_deep() {
