@@ -154,12 +154,9 @@ int run_fleet_simulate(const std::string& scenario_path, const std::string& plan
   const FleetScenario fleet = read_fleet_scenario(scenario_path);
   const FleetPlan plan = read_fleet_plan(plan_path);
   const FleetEvaluation evaluation = evaluate(fleet, plan);
-  if (!evaluation.valid && !allow_invalid) {
-    std::cerr << fleet_evaluation_report(fleet, evaluation);
-    std::cerr << "error: " << plan_path
-              << ": the plan does not pass the evaluator (reasons above); not simulated (--allow-invalid to simulate it anyway)\n";
+  if (refused_invalid_plan(evaluation.valid, allow_invalid, [&] { return fleet_evaluation_report(fleet, evaluation); }, plan_path,
+                           "not simulated", "simulate"))
     return kExitInvalidPlan;
-  }
   const SimulationResult result = simulate(fleet, plan, options);
   std::cout << (json ? simulation_to_json_text(result) : simulation_report(result));
   return kExitOk;

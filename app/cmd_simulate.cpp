@@ -102,12 +102,9 @@ int run_simulate(const SimulateSettings& settings) {
   // The simulation assumes a plan the model allows: an invalid one (powers or bandwidths out
   // of range, a false claim) gives numbers that mean nothing, so it is refused unless asked.
   const Evaluation evaluation = evaluate(scenario, plan);
-  if (!evaluation.valid && !settings.allow_invalid) {
-    std::cerr << evaluation_report(scenario, evaluation);
-    std::cerr << "error: " << settings.plan_path
-              << ": the plan does not pass the evaluator (reasons above); not simulated (--allow-invalid to simulate it anyway)\n";
+  if (refused_invalid_plan(evaluation.valid, settings.allow_invalid, [&] { return evaluation_report(scenario, evaluation); },
+                           settings.plan_path, "not simulated", "simulate"))
     return kExitInvalidPlan;
-  }
   const SimulationResult result = simulate(scenario, plan, options);
   std::cout << (settings.json ? simulation_to_json_text(result) : simulation_report(result));
   return kExitOk;

@@ -40,12 +40,9 @@ int run_fleet_view(const ViewSettings& settings, const std::string& out) {
   const FleetScenario fleet = read_fleet_scenario(settings.scenario_path);
   const FleetPlan plan = read_fleet_plan(settings.plan_path);
   const FleetEvaluation evaluation = evaluate(fleet, plan);
-  if (!evaluation.valid && !settings.allow_invalid) {
-    std::cerr << fleet_evaluation_report(fleet, evaluation);
-    std::cerr << "error: " << settings.plan_path
-              << ": the plan does not pass the evaluator (reasons above); no page written (--allow-invalid to view it anyway)\n";
+  if (refused_invalid_plan(evaluation.valid, settings.allow_invalid, [&] { return fleet_evaluation_report(fleet, evaluation); },
+                           settings.plan_path, "no page written", "view"))
     return kExitInvalidPlan;
-  }
   write_text_output(mission_view_html(fleet, plan, evaluation), out);
   std::cout << "page " << out << " (" << fleet.common.slots << " slots, " << fleet.num_uavs() << " UAVs, served "
             << evaluation.served << " of " << fleet.num_devices() << (evaluation.valid ? "" : ", INVALID plan")
@@ -64,12 +61,9 @@ int run_view(const ViewSettings& settings) {
   const Plan plan = read_plan(settings.plan_path);
   check_plan_shape(scenario, plan);
   const Evaluation evaluation = evaluate(scenario, plan);
-  if (!evaluation.valid && !settings.allow_invalid) {
-    std::cerr << evaluation_report(scenario, evaluation);
-    std::cerr << "error: " << settings.plan_path
-              << ": the plan does not pass the evaluator (reasons above); no page written (--allow-invalid to view it anyway)\n";
+  if (refused_invalid_plan(evaluation.valid, settings.allow_invalid, [&] { return evaluation_report(scenario, evaluation); },
+                           settings.plan_path, "no page written", "view"))
     return kExitInvalidPlan;
-  }
   write_text_output(mission_view_html(scenario, plan, evaluation), out);
   std::cout << "page " << out << " (" << scenario.slots << " slots, served " << evaluation.served << " of "
             << scenario.num_devices() << (evaluation.valid ? "" : ", INVALID plan") << ")\n";

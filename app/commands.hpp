@@ -52,6 +52,12 @@ void register_sweep(CLI::App& app, int& exit_code);  // sweep, merge, plot
 void register_bound(CLI::App& app, int& exit_code);
 void register_view(CLI::App& app, int& exit_code);
 
+// An invalid plan (without --allow-invalid) is refused: the evaluator's `report()` (made only then) and one error
+// line saying what was `not_done` go to stderr, and the caller exits kExitInvalidPlan.
+// Returns true when refused.
+bool refused_invalid_plan(bool valid, bool allow_invalid, const std::function<std::string()>& report,
+                          const std::string& plan_path,
+                          const std::string& not_done, const std::string& verb);
 // Refuses (InputError naming `flag`, exit 2) when the output path `output` is the same file
 // as one of `inputs` (also through another spelling or a link): writing would destroy it.
 void refuse_output_onto_input(const std::string& flag, const std::string& output,

@@ -31,6 +31,16 @@ void refuse_same_output(const std::string& flag, const std::string& output, cons
                                            "); one would overwrite the other"}});
 }
 
+bool refused_invalid_plan(bool valid, bool allow_invalid, const std::function<std::string()>& report,
+                          const std::string& plan_path,
+                          const std::string& not_done, const std::string& verb) {
+  if (valid || allow_invalid) return false;
+  std::cerr << report();
+  std::cerr << "error: " << plan_path << ": the plan does not pass the evaluator (reasons above); " << not_done
+            << " (--allow-invalid to " << verb << " it anyway)\n";
+  return true;
+}
+
 void refuse_output_onto_input(const std::string& flag, const std::string& output,
                               const std::vector<std::string>& inputs) {
   for (const std::string& input : inputs) {
