@@ -144,9 +144,12 @@ def test_an_exception_in_progress_stops_the_solve_and_propagates(tiny):
     assert uavrelay.solve(tiny, "fd").served == 3  # the module is still usable
 
 
-def test_the_gil_is_released_while_solving(tiny):
-    # A second thread ticks every millisecond; it can only tick while the solve runs if the
-    # solve does not hold the GIL (a pure-C++ call holding it would freeze the ticker).
+def test_the_gil_is_released_while_solving():
+    # A second thread ticks every millisecond; it can only tick inside a solve call if the call
+    # does not hold the GIL. A call holding it would let through at most a tick or two at its
+    # edges (Python hands the GIL over every 5 ms), so the count is taken only inside the calls,
+    # which are repeated until 0.3 s of solving has passed, however fast the machine.
+    scenario = uavrelay.generate("paper-default", seed=1, K=20)  # about 0.1 s a solve
     ticks = []
     done = threading.Event()
 
@@ -157,18 +160,21 @@ def test_the_gil_is_released_while_solving(tiny):
 
     thread = threading.Thread(target=ticker)
     thread.start()
+    calls = []
     try:
         time.sleep(0.02)
-        start = time.monotonic()
-        uavrelay.solve(tiny, "fd")
-        uavrelay.solve(tiny, "hd")
-        end = time.monotonic()
+        while sum(end - start for start, end in calls) < 0.3:
+            start = time.monotonic()
+            uavrelay.solve(scenario, "fd")
+            calls.append((start, time.monotonic()))
     finally:
         done.set()
         thread.join()
-    during = [t for t in ticks if start < t < end]
-    # ~100 ms of solving gives ~100 ticks when the GIL is free; 10 leaves room for a loaded machine.
-    assert len(during) >= 10, f"{len(during)} ticks in {end - start:.3f} s of solving"
+    inside = sum(1 for t in ticks if any(start < t < end for start, end in calls))
+    solving = sum(end - start for start, end in calls)
+    # A free GIL gives about one tick a millisecond (300 here); a held one about 2 a call. The
+    # bound of 10 a call and 30 in all leaves a loaded machine a factor of 5 to 10.
+    assert inside >= max(30, 10 * len(calls)), f"{inside} ticks in {solving:.3f} s of {len(calls)} solves"
 
 
 def test_solves_from_two_threads_give_the_sequential_answer(tiny, tiny_fd):
