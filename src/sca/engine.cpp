@@ -29,7 +29,9 @@ SubproblemSpec Engine::base_spec(const std::vector<bool>& active) const {
 Iterate Engine::initial_point(const std::vector<bool>& active) const {
   const int K = problem_.num_devices, N = problem_.num_slots;
   Iterate x;
-  for (const Vec2& q : straight_line(scenario_)) x.q.push_back({q.x / problem_.altitude_m, q.y / problem_.altitude_m});
+  const bool given = keep_out_ != nullptr && !keep_out_->start_trajectory_m.empty();
+  for (const Vec2& q : given ? keep_out_->start_trajectory_m : straight_line(scenario_))
+    x.q.push_back({q.x / problem_.altitude_m, q.y / problem_.altitude_m});
   auto zeros = [&] { return std::vector<std::vector<double>>(K, std::vector<double>(N, 0.0)); };
   x.a1 = zeros(); x.a2 = zeros(); x.p2 = zeros(); x.r1 = zeros(); x.r2 = zeros();
   x.lambda.assign(K, 0.0);

@@ -12,6 +12,7 @@
 #include "sca/budget.hpp"
 #include "sca/exact_point.hpp"
 #include "sca/formulation.hpp"
+#include "sca/keep_out.hpp"
 #include "sca/subproblem_solver.hpp"
 #include "uavrelay/solve.hpp"
 
@@ -25,11 +26,14 @@ inline double sum_slots(const std::vector<double>& v) { return std::accumulate(v
 // Everything one solve shares: the data, the clock, the history.
 class Engine {
  public:
+  // `keep_out` (optional, keep_out.hpp): the other UAVs of a fleet to keep clear of, and the
+  // first trajectory.
   Engine(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
-         const std::atomic<bool>* stop)
+         const std::atomic<bool>* stop, const KeepOutRequest* keep_out = nullptr)
       : scenario_(scenario), settings_(settings), progress_(progress),
         problem_(make_scaled_problem(scenario, settings.duplex)), solver_(make_subproblem_solver(settings)),
-        budget_(settings.time_limit_s, stop), phase_budget_(budget_) {
+        budget_(settings.time_limit_s, stop), phase_budget_(budget_), keep_out_(keep_out) {
+    if (keep_out_ != nullptr) problem_.keep_outs = scale_keep_outs(*keep_out_, scenario_);
     for (int k = 0; k < problem_.num_devices; ++k)
       servable_.push_back(problem_.windows[k].uplink_length() > 0 && problem_.windows[k].downlink_length() > 0);
   }
@@ -55,7 +59,7 @@ class Engine {
   // What every subproblem of this solve shares: the method's fixed variables, the variants.
   SubproblemSpec base_spec(const std::vector<bool>& active) const;
 
-  // Psi^(0): the straight line with the equal shares of docs/MODEL.md in every active device's
+  // Psi^(0): the straight line (or the keep-out request's start trajectory) with the equal shares of docs/MODEL.md in every active device's
   // windows and no bits yet (r = 0, lambda = 0). It is feasible for (P13) by construction,
   // so (P13_1) is not needed to find a start (see docs/ALGORITHM.md).
   Iterate initial_point(const std::vector<bool>& active) const;
@@ -101,6 +105,8 @@ class Engine {
 
   const Scenario& scenario() const { return scenario_; }
   const Settings& settings() const { return settings_; }
+  // The fleet's other UAVs (nullptr for a UAV alone).
+  const KeepOutRequest* keep_out() const { return keep_out_; }
 
  private:
   const Scenario& scenario_;
@@ -115,6 +121,7 @@ class Engine {
   int served_target_ = -1;
   double pending_assign_s_ = 0;
   bool pending_assigned_ = false;
+  const KeepOutRequest* keep_out_ = nullptr;
 };
 
 }  // namespace uavrelay::sca

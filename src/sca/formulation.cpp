@@ -157,6 +157,11 @@ ConvexSubproblem::LayoutBox ConvexSubproblem::layout_box(const Iterate& point) c
   widen(p.gateway);
   for (const Vec2& w : p.devices) widen(w);
   for (const Vec2& q : point.q) widen(q);
+  // A detour around another UAV (separation_rows) may leave that hull by up to its clearance.
+  double clearance = 0;
+  for (const ScaledKeepOut& other : p.keep_outs) clearance = std::max(clearance, other.clearance);
+  box.low = {box.low.x - clearance, box.low.y - clearance};
+  box.high = {box.high.x + clearance, box.high.y + clearance};
   box.half_alpha = p.pathloss_exponent / 2.0;
   return box;
 }
@@ -176,6 +181,7 @@ void ConvexSubproblem::build_layout(const Iterate& point) {
   layout_trajectory(point, box);
   layout_links(point, box);
   layout_served(point);
+  layout_separation(point);
 }
 
 void ConvexSubproblem::layout_trajectory(const Iterate& point, const LayoutBox& box) {
@@ -299,6 +305,38 @@ void ConvexSubproblem::layout_served(const Iterate& point) {
         if (n > 0 && p.in_downlink(k, n - 1)) held -= p.slot_s * point.r2[k][n - 1];
       }
       hold_[n] = add_variable(-kNoBound, p.cache_mbit, held);
+    }
+  }
+}
+
+// The rows of separation_rows: one per keep-out and free slot that this UAV can come near.
+// Slot n (0-based) lies within n steps of the start and N-1-n steps of the end, so a keep-out
+// farther than that plus its clearance from either point can never be approached in slot n
+// and needs no row. The tangent's normal is the unit vector from the keep-out to the
+// expansion point; where the two coincide, any unit vector gives a valid (inner) row, and
+// the normal of the other UAV's path is taken.
+void ConvexSubproblem::layout_separation(const Iterate& point) {
+  const ScaledProblem& p = problem_;
+  const int N = p.num_slots;
+  separation_.clear();
+  if (spec_.trajectory_fixed) return;
+  for (std::size_t j = 0; j < p.keep_outs.size(); ++j) {
+    const ScaledKeepOut& other = p.keep_outs[j];
+    for (int n = 1; n + 1 < N; ++n) {
+      const Vec2 o = other.position[n];
+      const double to_start = std::hypot(o.x - p.start.x, o.y - p.start.y);
+      const double to_end = std::hypot(o.x - p.end.x, o.y - p.end.y);
+      if (to_start > n * p.max_step + other.clearance || to_end > (N - 1 - n) * p.max_step + other.clearance) continue;
+      const double dx = point.q[n].x - o.x, dy = point.q[n].y - o.y, length = std::hypot(dx, dy);
+      Vec2 normal{1.0, 0.0};
+      if (length > 1e-12) {
+        normal = {dx / length, dy / length};
+      } else {
+        const double mx = other.position[n + 1].x - other.position[n - 1].x;
+        const double my = other.position[n + 1].y - other.position[n - 1].y, moved = std::hypot(mx, my);
+        if (moved > 1e-12) normal = {-my / moved, mx / moved};
+      }
+      separation_.push_back({n, static_cast<int>(j), normal});
     }
   }
 }

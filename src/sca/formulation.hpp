@@ -22,6 +22,14 @@ namespace uavrelay::sca {
 // "No bound" in a subproblem's variable and row bounds (above Ipopt's nlp_upper_bound_inf, 1e19).
 constexpr double kNoBound = 2e19;
 
+// Another UAV's trajectory this UAV must keep clear of (the joint fleet method of
+// docs/ALGORITHM.md "Fleets"), scaled: its positions p_j[n] / H and the horizontal clearance
+// sqrt(d^2 - (H - H_j)^2) / H (d the separation with its margin) needed in every slot.
+struct ScaledKeepOut {
+  std::vector<Vec2> position;  // n = 0..N-1
+  double clearance = 0;        // > 0
+};
+
 // Problem data in scaled units, computed once per solve.
 struct ScaledProblem {
   int num_devices = 0, num_slots = 0;
@@ -40,6 +48,7 @@ struct ScaledProblem {
   double interference_gain = 0;   // phi P_U / sigma^2 (FD), 0 (HD): tau = 1 + g * sum p~
   double rate_threshold_mbps = 0; // Figure 4's r_thresh: served => r1 >= this in every uplink slot
   std::vector<Windows> windows;   // per device, 1-based slots
+  std::vector<ScaledKeepOut> keep_outs;  // empty for a UAV alone (sca/keep_out.hpp)
   bool in_uplink(int k, int n0) const { return windows[k].in_uplink(n0 + 1); }
   bool in_downlink(int k, int n0) const { return windows[k].in_downlink(n0 + 1); }
 };
@@ -163,6 +172,7 @@ class ConvexSubproblem {
   void device_data_rows(const double* x, RowWriter& w) const;
   void cache_rows(const double* x, RowWriter& w) const;
   void min_served_row(const double* x, RowWriter& w) const;
+  void separation_rows(const double* x, RowWriter& w) const;
   // The box of the implied bounds (spec_.implied_bounds), and the variables' layout in parts.
   struct LayoutBox {
     bool implied = false;
@@ -175,6 +185,7 @@ class ConvexSubproblem {
   void layout_trajectory(const Iterate& point, const LayoutBox& box);
   void layout_links(const Iterate& point, const LayoutBox& box);
   void layout_served(const Iterate& point);
+  void layout_separation(const Iterate& point);
   void build_objective();
 
   const ScaledProblem& problem_;
@@ -193,6 +204,11 @@ class ConvexSubproblem {
   std::vector<int> useful_;  // u_k = min(Y_k, S_k): the delivered bits the throughput counts
   int ratio_ = -1;
   std::vector<double> lambda0_;
+  // One row of separation_rows: slot n kept on the far side of the tangent line of keep-out
+  // j's clearance circle, u . (q~[n] - p~_j[n]) >= clearance, u the unit vector from p~_j[n]
+  // to the expansion point.
+  struct SeparationRow { int n; int keep_out; Vec2 normal; };
+  std::vector<SeparationRow> separation_;
 };
 
 }  // namespace uavrelay::sca

@@ -360,9 +360,28 @@ void ConvexSubproblem::min_served_row(const double* x, RowWriter& w) const {
   }
 }
 
+// (Sep), docs/MODEL.md "Fleets": the separation from another UAV j whose trajectory is fixed,
+// |q~[n] - p~_j[n]| >= c_j (c_j the horizontal clearance, ScaledKeepOut), reverse convex. Its
+// convex left side is bounded below by its first-order expansion at the expansion point q~0,
+// |q~ - p~| >= u . (q~ - p~) with u = (q~0 - p~) / |q~0 - p~| (Cauchy-Schwarz; equal at q~0),
+// so the row c_j - u . (q~[n] - p~_j[n]) <= 0 is an inner approximation: every point meeting
+// it meets the true constraint (docs/ALGORITHM.md "Fleets"). Linear, in distance units.
+void ConvexSubproblem::separation_rows(const double* x, RowWriter& w) const {
+  const ScaledProblem& p = problem_;
+  for (const SeparationRow& row : separation_) {
+    const ScaledKeepOut& other = p.keep_outs[row.keep_out];
+    const Vec2 o = other.position[row.n];
+    w.at(-1, row.n);
+    w.value(other.clearance - (row.normal.x * (x[q_x_[row.n]] - o.x) + row.normal.y * (x[q_y_[row.n]] - o.y)));
+    w.jacobian(q_x_[row.n], -row.normal.x);
+    w.jacobian(q_y_[row.n], -row.normal.y);
+    w.end(0, "separation");
+  }
+}
+
 // Every row, in a fixed order (the order is the row numbering): per device its uplinks then its
 // downlinks, the gateway distances, interference, bandwidth and power, speed, the data rows of
-// every device, the cache, and the min-served row.
+// every device, the cache, the min-served row and the separation rows.
 void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
   const ScaledProblem& p = problem_;
   RowWriter w{sink};
@@ -378,6 +397,7 @@ void ConvexSubproblem::traverse(const double* x, Sink& sink) const {
   device_data_rows(x, w);
   cache_rows(x, w);
   min_served_row(x, w);
+  separation_rows(x, w);
 }
 
 }  // namespace uavrelay::sca

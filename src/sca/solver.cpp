@@ -9,6 +9,7 @@
 #include "sca/budget.hpp"
 #include "sca/certify.hpp"
 #include "sca/engine.hpp"
+#include "sca/keep_out.hpp"
 #include "sca/phases.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/robust.hpp"
@@ -66,7 +67,10 @@ Certified max_served_stage(Engine& engine, std::ostringstream& notes, PhaseResul
   engine.set_phase_share(then_throughput ? time_share::kMaxServedCertificationBeforeThroughput
                                          : time_share::kMaxServedCertification);
   Certified served = certify(engine, phase.point, false, notes);
-  keep_above_floor(engine.scenario(), settings, served, notes, engine.budget());
+  // Beside other UAVs the straight line is a floor only where it keeps clear of them.
+  const KeepOutRequest* keep_out = engine.keep_out();
+  if (keep_out == nullptr || clears_keep_outs(*keep_out, engine.scenario(), straight_line(engine.scenario())))
+    keep_above_floor(engine.scenario(), settings, served, notes, engine.budget());
   if (served.ok) served.point = engine.point_from_plan(served.plan);
   return served;
 }
@@ -123,9 +127,10 @@ std::string with_notes(const std::string& message, const std::ostringstream& not
 // solve() without the bound, on valid input: the outer loops and certification, stopping
 // max-served early at `served_target` (-1 = none).
 SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, const ProgressCallback& progress,
-                            const Plan* start, const std::atomic<bool>* stop, int served_target) {
+                            const Plan* start, const std::atomic<bool>* stop, int served_target,
+                            const KeepOutRequest* keep_out = nullptr) {
   SolveResult result;
-  Engine engine(scenario, settings, progress, stop);
+  Engine engine(scenario, settings, progress, stop, keep_out);
   engine.set_served_target(settings.objective == Objective::MaxServed ? served_target : -1);
   std::ostringstream notes;
 
@@ -177,6 +182,22 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
 }
 
 }  // namespace
+
+namespace sca {
+
+SolveResult solve_keeping_out(const Scenario& scenario, const Settings& settings, const KeepOutRequest& request,
+                              const ProgressCallback& progress, const std::atomic<bool>* stop) {
+  require_valid(settings);
+  if (settings.delivery_target > 0)
+    throw InputError({{"delivery_target", std::string("is not available beside other UAVs (the joint fleet method)")}});
+  require_valid(scenario);
+  if (!request.start_trajectory_m.empty() &&
+      request.start_trajectory_m.size() != static_cast<std::size_t>(scenario.slots))
+    throw InputError({{"keep_out.start_trajectory_m", std::string("must have one point per slot")}});
+  return solve_to_target(scenario, settings, progress, nullptr, stop, request.served_target, &request);
+}
+
+}  // namespace sca
 
 // Max-throughput is optimal when the certified total is within this relative gap of the bound.
 constexpr double kThroughputOptimalTolerance = 1e-5;
