@@ -50,12 +50,7 @@ void require_readable(const std::string& path) {
 
 int run_fleet_solve(const SolveArgs& o) {
   const FleetScenario fleet = read_fleet_scenario(o.scenario_path);
-  std::string method_text = o.method;
-  if (method_text == "sca") {
-    std::fprintf(stderr, "note: the joint fleet solver is not available yet; planning with --method partitioned\n");
-    method_text = "partitioned";
-  }
-  const FleetMethod method = fleet_method_from_string(method_text);
+  const FleetMethod method = fleet_method_from_string(o.method);
   // Each UAV's share is planned by the single-UAV solver; solve_fleet sets its method.
   const Settings settings = build_settings(solve_settings_request(o, Method::SCA));
   require_valid(settings);
@@ -69,6 +64,10 @@ int run_fleet_solve(const SolveArgs& o) {
   ProgressCallback progress;
   if (!o.quiet) {
     progress = [](const IterationRecord& r) {
+      if (r.phase == "joint-round") {  // one line per re-plan of the joint method
+        std::fprintf(stderr, "[joint] %s  %7.2f s\n", r.subproblem_status.c_str(), r.elapsed_s);
+        return;
+      }
       std::fprintf(stderr, "[%3d] %-14s objective %12.5f  served %3d  viol %8.1e  %-28s  %7.2f s\n", r.iteration,
                    r.phase.c_str(), r.objective, r.served_rounded, r.max_violation, r.subproblem_status.c_str(),
                    r.elapsed_s);

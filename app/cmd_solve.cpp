@@ -134,7 +134,7 @@ void register_solve(CLI::App& app, int& exit_code) {
   sub->add_option("scenario", opts->scenario_path, "scenario JSON file (required unless --list-settings)");
   sub->add_option("--duplex", opts->duplex, "fd or hd (default fd)");
   sub->add_option("--objective", opts->objective, "max-served (default) or max-throughput");
-  sub->add_option("--method", opts->method, "sca (default), fixed-trajectory (BFD1/BHD1), fixed-resources (BFD2/BHD2); fleets: partitioned");
+  sub->add_option("--method", opts->method, "sca (default), fixed-trajectory (BFD1/BHD1), fixed-resources (BFD2/BHD2); fleets: sca (joint, default), partitioned");
   sub->add_option("--min-served", opts->min_served, "max-throughput: serve at least this many (default: the max-served count)");
   sub->add_flag("--allow-fewer", opts->allow_fewer, "max-throughput: plan for the best count found when --min-served cannot be met");
   sub->add_option("--start", opts->start_path, "max-throughput: start from this certified plan instead of solving max-served");

@@ -27,10 +27,13 @@ add_test(NAME cli_fleet_bad_separation
          COMMAND ${_fleet_expect} 2 [=[min_separation_m: expected a number]=] -- ${UAVRELAY_CLI_EXE} bound ${UAVRELAY_FIXTURES}/fleet-bad-separation.scenario.json)
 add_test(NAME cli_fleet_start_refused
          COMMAND ${_fleet_expect} 2 [=[--start: ]=] -- ${UAVRELAY_CLI_EXE} solve ${_fleet_tiny} -q --start ${UAVRELAY_FIXTURES}/fleet-tiny-too-close.plan.json -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fleet_start.plan.json)
-add_test(NAME cli_fleet_joint_not_yet
-         COMMAND ${_fleet_expect} 2 [=[method: must be "partitioned"]=] -- ${UAVRELAY_CLI_EXE} solve ${_fleet_tiny} -q --method bogus -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fleet_bogus.plan.json)
+add_test(NAME cli_fleet_bad_method
+         COMMAND ${_fleet_expect} 2 [=[method: must be "sca", "partitioned"]=] -- ${UAVRELAY_CLI_EXE} solve ${_fleet_tiny} -q --method bogus -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fleet_bogus.plan.json)
 add_test(NAME cli_fleet_simulate
          COMMAND ${_fleet_expect} 0 [=[Served: planned [0-9]+, mean under fading]=] -- ${UAVRELAY_CLI_EXE} simulate ${_fleet_tiny} ${_fleet_plan} --trials 200)
 set_tests_properties(cli_fleet_simulate PROPERTIES FIXTURES_REQUIRED cli_fleet_plan)
 add_test(NAME cli_fleet_simulate_invalid
          COMMAND ${_fleet_expect} 1 [=[does not pass the evaluator]=] -- ${UAVRELAY_CLI_EXE} simulate ${UAVRELAY_FIXTURES}/fleet-tiny-sep15.scenario.json ${UAVRELAY_FIXTURES}/fleet-tiny-too-close.plan.json --trials 10)
+# The joint method is the default for fleets: its plan is certified (written only then).
+add_test(NAME cli_fleet_solve_joint
+         COMMAND ${_fleet_expect} 0 [=[problem +max-served / hd / sca, 2 UAVs]=] -- ${UAVRELAY_CLI_EXE} solve ${UAVRELAY_FIXTURES}/fleet-tiny-sep15.scenario.json --duplex hd -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fleet_joint.plan.json)

@@ -63,13 +63,17 @@ TEST(FleetSolve, OneUavFleetFormPlansExactlyAsTheSingleForm) {
   for (Duplex duplex : {Duplex::FD, Duplex::HD}) {
     const Settings settings = quick_settings(duplex);
     const SolveResult a = solve(single, settings);
-    const FleetSolveResult b = solve_fleet(fleet, FleetMethod::Partitioned, settings);
     ASSERT_TRUE(has_certified_plan(a.status)) << a.message;
-    ASSERT_TRUE(has_certified_plan(b.status)) << b.message;
-    EXPECT_EQ(b.evaluation.served, a.evaluation.served);
-    EXPECT_EQ(b.evaluation.total_throughput_bits, a.evaluation.total_throughput_bits);
-    EXPECT_EQ(b.upper_bound, a.upper_bound);
-    expect_same_plan(a.plan, b.plan);
+    // The joint method (the default) has nothing to coordinate with one UAV: solve() too.
+    for (FleetMethod method : {FleetMethod::Partitioned, FleetMethod::Sca}) {
+      const FleetSolveResult b = solve_fleet(fleet, method, settings);
+      ASSERT_TRUE(has_certified_plan(b.status)) << b.message;
+      EXPECT_EQ(b.evaluation.served, a.evaluation.served);
+      EXPECT_EQ(b.evaluation.total_throughput_bits, a.evaluation.total_throughput_bits);
+      EXPECT_EQ(b.upper_bound, a.upper_bound);
+      EXPECT_EQ(b.status, a.status);
+      expect_same_plan(a.plan, b.plan);
+    }
   }
 }
 
@@ -177,8 +181,9 @@ TEST(FleetSolve, SeparationIsRepairedOrNoPlanIsReturned) {
   }
 }
 
-TEST(FleetSolve, RefusesTheJointMethodNameAndASingleMethodSetting) {
-  EXPECT_THROW(fleet_method_from_string("sca"), InputError);
+TEST(FleetSolve, RefusesAnUnknownMethodNameAndASingleMethodSetting) {
+  EXPECT_EQ(fleet_method_from_string("sca"), FleetMethod::Sca);
+  EXPECT_THROW(fleet_method_from_string("joint"), InputError);
   const FleetScenario fleet = generate_fleet_scenario(small_fleet_request(1, 2));
   Settings settings;
   settings.method = Method::FixedTrajectory;

@@ -181,11 +181,13 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
 // ---- Planning ----
 
 enum class FleetMethod {
+  Sca,              // joint: rounds over the UAVs from the partitioned plan, each re-planned beside
+                    // the others (docs/ALGORITHM.md "Fleets"); never serves fewer than Partitioned
   Partitioned,      // devices split first (partition_devices), each UAV planned alone by solve()
   FixedTrajectory,  // the same split; every UAV on its straight line, resources optimized
   FixedResources,   // the same split; equal shares 1/K_m per UAV, trajectories optimized
 };
-const char* to_string(FleetMethod method);  // "partitioned", "fixed-trajectory", "fixed-resources"
+const char* to_string(FleetMethod method);  // "sca", "partitioned", "fixed-trajectory", "fixed-resources"
 FleetMethod fleet_method_from_string(const std::string& text);  // throws InputError ("method")
 
 // The split of docs/ALGORITHM.md "Fleets": association[k] = UAV index (never -1). Each UAV may

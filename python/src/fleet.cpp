@@ -1,6 +1,6 @@
 // Fleets in Python (docs/PYTHON.md "Fleets"): FleetScenario, FleetPlan with trajectories as
 // an (M, N, 2) array and the association as a (K,) array, the fleet evaluator, bound and the
-// partitioned methods.
+// planning methods (joint sca, partitioned and the benchmarks).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -272,7 +272,7 @@ void bind_fleet(py::module_& m) {
                std::to_string(r.evaluation.served) + " served>";
       });
   m.def("solve_fleet", &py_solve_fleet, py::arg("scenario"), py::arg("duplex") = "fd", py::kw_only(),
-        py::arg("method") = "partitioned", py::arg("objective") = "max-served", py::arg("time_limit") = py::none(),
+        py::arg("method") = "sca", py::arg("objective") = "max-served", py::arg("time_limit") = py::none(),
         py::arg("settings") = py::none(),
-        "Plans a fleet (`uavrelay solve` on a fleet file): partitioned, fixed-trajectory or fixed-resources");
+        "Plans a fleet (`uavrelay solve` on a fleet file): sca (joint, the default), partitioned, fixed-trajectory or fixed-resources");
 }

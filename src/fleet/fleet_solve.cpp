@@ -1,4 +1,5 @@
-// Fleet planning without a joint solver (docs/ALGORITHM.md "Fleets"): the devices are split
+// Fleet planning by a split (docs/ALGORITHM.md "Fleets"; the joint method starts from it in
+// fleet_joint.cpp): the devices are split
 // among the UAVs first, then each UAV's share is planned alone by the single-UAV solve() on
 // its subscenario (its band, noise, cache, and the fleet's e_max in HD). The bands are
 // orthogonal, so the only coupling left is the separation; a plan that breaks it is repaired
@@ -12,9 +13,27 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fleet/fleet_joint.hpp"
 #include "uavrelay/fleet.hpp"
 
 namespace uavrelay {
+
+namespace fleet_internal {
+
+SolveStatus worse_status(SolveStatus a, SolveStatus b) {
+  auto rank = [](SolveStatus s) {
+    switch (s) {
+      case SolveStatus::Optimal: return 0;
+      case SolveStatus::Converged: return 1;
+      default: return 2;
+    }
+  };
+  return rank(b) > rank(a) ? b : a;
+}
+
+}  // namespace fleet_internal
+
+using fleet_internal::worse_status;
 
 namespace {
 
@@ -58,17 +77,6 @@ std::vector<int> assign_with_caps(const std::vector<std::vector<double>>& cost, 
   return assignment;
 }
 
-SolveStatus worse_status(SolveStatus a, SolveStatus b) {
-  auto rank = [](SolveStatus s) {
-    switch (s) {
-      case SolveStatus::Optimal: return 0;
-      case SolveStatus::Converged: return 1;
-      default: return 2;
-    }
-  };
-  return rank(b) > rank(a) ? b : a;
-}
-
 // A UAV's part of the fleet plan: what its single-UAV solve returned, for its devices.
 struct UavPart {
   std::vector<int> devices;
@@ -83,6 +91,7 @@ const char* to_string(FleetMethod method) {
     case FleetMethod::Partitioned: return "partitioned";
     case FleetMethod::FixedTrajectory: return "fixed-trajectory";
     case FleetMethod::FixedResources: return "fixed-resources";
+    case FleetMethod::Sca: return "sca";
   }
   return "partitioned";
 }
@@ -91,11 +100,9 @@ FleetMethod fleet_method_from_string(const std::string& text) {
   if (text == "partitioned") return FleetMethod::Partitioned;
   if (text == "fixed-trajectory") return FleetMethod::FixedTrajectory;
   if (text == "fixed-resources") return FleetMethod::FixedResources;
-  if (text == "sca")
-    throw InputError({{"method", std::string("the joint fleet solver (\"sca\") is not available yet; use \"partitioned\", "
-                                             "\"fixed-trajectory\" or \"fixed-resources\" for a fleet")}});
-  throw InputError({{"method", "must be \"partitioned\", \"fixed-trajectory\" or \"fixed-resources\" for a fleet, got \"" +
-                                   text + "\""}});
+  if (text == "sca") return FleetMethod::Sca;
+  throw InputError({{"method", "must be \"sca\", \"partitioned\", \"fixed-trajectory\" or \"fixed-resources\" for a "
+                               "fleet, got \"" + text + "\""}});
 }
 
 std::vector<int> partition_devices(const FleetScenario& fleet) {
@@ -247,7 +254,10 @@ FleetPlan assemble_fleet_plan(const FleetScenario& fleet, FleetMethod method, co
   return plan;
 }
 
-// A fleet plan the evaluator passed: its summary, the gaps, the status and the message.
+}  // namespace
+
+namespace fleet_internal {
+
 void finish_fleet_result(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
                          const std::atomic<bool>* stop, SolveStatus status, const std::string& notes, FleetPlan plan,
                          FleetEvaluation evaluation, FleetSolveResult& result) {
@@ -279,7 +289,9 @@ void finish_fleet_result(const FleetScenario& fleet, FleetMethod method, const S
   if (!notes.empty()) result.message += ";" + notes;
 }
 
-}  // namespace
+}  // namespace fleet_internal
+
+using fleet_internal::finish_fleet_result;
 
 FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
                              const ProgressCallback& progress, const std::atomic<bool>* stop) {
@@ -290,6 +302,7 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
   if (settings.min_served >= 0 && fleet.num_uavs() > 1)
     throw InputError({{"min_served", std::string("is for one UAV: a fleet's max-throughput keeps each UAV's own "
                                                  "max-served count (leave it at -1)")}});
+  if (method == FleetMethod::Sca) return fleet_internal::solve_fleet_joint(fleet, settings, progress, stop);
   const auto start = Clock::now();
   FleetSolveResult result;
   const int num_uavs = fleet.num_uavs();
