@@ -1,6 +1,6 @@
 """Fleets in Python: fleet scenarios and plans read and written, trajectories as (M, N, 2) and
-the association as (K,), the partitioned solve certified by the fleet evaluator and equal to
-the command line's plan, bad input named by its field."""
+the association as (K,), the partitioned and joint solves certified by the fleet evaluator and
+equal to the command line's plan, bad input named by its field."""
 
 import json
 
@@ -62,11 +62,22 @@ def test_python_and_cli_give_the_same_plan(fleet, tmp_path):
     # The file rounds dBm values to 12 digits: both solve the scenario as the file has it.
     solved = uavrelay.solve_fleet(uavrelay.read_fleet_scenario(str(scenario_path)), "fd")
     plan_path = tmp_path / "cli.plan.json"
-    run_cli("solve", str(scenario_path), "--method", "partitioned", "-q", "-o", str(plan_path))
+    # The default method on both sides: the joint one (sca).
+    run_cli("solve", str(scenario_path), "-q", "-o", str(plan_path))
     cli_plan = uavrelay.read_fleet_plan(str(plan_path))
     assert np.array_equal(cli_plan.trajectories, solved.plan.trajectories)
     assert np.array_equal(cli_plan.association, solved.plan.association)
     assert cli_plan.served_ids == solved.plan.served_ids
+
+
+def test_joint_solve_is_certified_and_serves_at_least_partitioned():
+    # One altitude for both UAVs, so that the joint method's separation rows matter.
+    fleet = uavrelay.generate_fleet("fleet", seed=2, uav_altitude_step_m=0, **SMALL)
+    partitioned = uavrelay.solve_fleet(fleet, "hd", method="partitioned")
+    joint = uavrelay.solve_fleet(fleet, "hd", method="sca")
+    assert joint.certified and joint.plan.method == "sca"
+    assert uavrelay.evaluate_fleet(fleet, joint.plan)["valid"]
+    assert joint.served >= partitioned.served
 
 
 def test_setters_check_shapes_and_the_evaluator_sees_the_change():
@@ -95,7 +106,7 @@ def test_bad_input_names_the_field(fleet):
     with pytest.raises(uavrelay.InputError, match="set.M"):
         uavrelay.generate_fleet("fleet", seed=1, M=0)
     with pytest.raises(uavrelay.InputError, match="method"):
-        uavrelay.solve_fleet(fleet, "fd", method="sca")
+        uavrelay.solve_fleet(fleet, "fd", method="joint")
     text = json.loads(fleet.to_json())
     text["uavs"][1]["id"] = "u1"
     with pytest.raises(uavrelay.InputError, match=r"uavs\[1\].id"):
