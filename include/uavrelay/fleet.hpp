@@ -212,8 +212,9 @@ struct FleetSolveResult {
 };
 
 // Plans a fleet by `method`, each UAV's share by solve() with `settings` (its method is set
-// from `method`; settings.method must be SCA, the default). The time limit is shared out over
-// the UAVs in turn; max-throughput keeps each UAV's own max-served count (settings.min_served
+// from `method`; settings.method must be SCA, the default). Sca starts from Partitioned (half
+// of the time limit) and re-plans UAVs beside the others while the certified fleet plan
+// gains (docs/ALGORITHM.md "Fleets"). The time limit is shared out over the UAVs in turn; max-throughput keeps each UAV's own max-served count (settings.min_served
 // must be -1 when M > 1). Bad input throws InputError as solve() does.
 FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
                              const ProgressCallback& progress = {}, const std::atomic<bool>* stop = nullptr);
