@@ -1,7 +1,8 @@
 // The joint fleet method (fleet_joint.hpp, docs/ALGORITHM.md "Fleets"): from the partitioned
 // plan, Gauss-Seidel rounds over the UAVs. UAV m is re-planned by the single-UAV SCA with its
 // own devices plus every device no UAV serves yet (those it could reach), beside the other
-// UAVs' current trajectories (the separation rows of sca/keep_out.hpp); the re-plan is kept
+// UAVs' current trajectories (the separation rows of sca/keep_out.hpp), its SCA starting from
+// its current plan; the re-plan is kept
 // only when the fleet plan put together passes the fleet evaluator and serves more (or, in
 // max-throughput, as many with more bits). Every accepted step is a certified fleet plan, so
 // the result never serves fewer than the partitioned start.
@@ -157,6 +158,14 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
       for (int j = 0; j < num_uavs; ++j)
         if (j != m) request.others.push_back({plan.uavs[j].trajectory_m, fleet.uavs[j].altitude_m});
       request.start_trajectory_m = plan.uavs[m].trajectory_m;
+      // Max-served starts from its current part, the devices new to it with nothing (their
+      // entries, if any, are another UAV's links): the relaxation then starts at what the UAV
+      // already serves (measured: from Psi^(0) the larger set often ends below it).
+      Plan current = uav_subplan(plan, m, candidates);
+      const Plan nothing = empty_plan(sub, settings.duplex);
+      for (std::size_t i = 0; i < candidates.size(); ++i)
+        if (plan.association[candidates[i]] != m) current.devices[i] = nothing.devices[i];
+      request.start_plan = &current;
       request.served_target = static_cast<int>(candidates.size());
       Settings s = settings;
       s.compute_bound = false;

@@ -66,6 +66,11 @@ class Engine {
 
   // The point a certified plan describes (for max-throughput starts).
   Iterate point_from_plan(const Plan& plan) const;
+  // The first point of max-served: initial_point, or the keep-out request's start plan.
+  Iterate max_served_start(const std::vector<bool>& active) const {
+    if (keep_out_ != nullptr && keep_out_->start_plan != nullptr) return point_from_plan(*keep_out_->start_plan);
+    return initial_point(active);
+  }
 
   // Brings a subproblem's solution back onto a point where every approximation is exact
   // (exact_point.hpp).

@@ -30,6 +30,11 @@ struct KeepOutRequest {
   // The trajectory of the SCA's first point (N points, metres), clear of the others; empty =
   // the straight line q_I -> q_F, as solve() starts.
   std::vector<Vec2> start_trajectory_m;
+  // A certified plan of the scenario (the UAV's current part, the devices new to it given
+  // nothing) whose point starts max-served instead of Psi^(0): the SCA iterates are feasible
+  // and never lower the relaxation's objective, so the relaxation starts at what the UAV
+  // already serves. nullptr = Psi^(0) on start_trajectory_m.
+  const Plan* start_plan = nullptr;
   // Max-served stops once a certified-to-be point reaches this many served (-1 = none), as
   // solve() does at its bound; the caller knows how many devices it offers.
   int served_target = -1;

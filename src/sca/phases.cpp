@@ -10,12 +10,12 @@
 
 namespace uavrelay::sca {
 
-// Algorithm 1 / 2: the penalized relaxation (P11) solved by SCA from Psi^(0).
+// Algorithm 1 / 2: the penalized relaxation (P11) solved by SCA from Psi^(0) (or a given plan).
 PhaseResult max_served_loop(Engine& engine) {
   const Settings& settings = engine.settings();
   const std::vector<bool>& active = engine.servable();
   PhaseResult result;
-  Iterate point = engine.initial_point(active);
+  Iterate point = engine.max_served_start(active);
   bool penalized = settings.relaxation_iterations == 0;
   double mu = penalized ? settings.penalty_initial : 0.0;
   double previous = -std::numeric_limits<double>::infinity();

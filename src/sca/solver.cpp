@@ -194,6 +194,11 @@ SolveResult solve_keeping_out(const Scenario& scenario, const Settings& settings
   if (!request.start_trajectory_m.empty() &&
       request.start_trajectory_m.size() != static_cast<std::size_t>(scenario.slots))
     throw InputError({{"keep_out.start_trajectory_m", std::string("must have one point per slot")}});
+  if (request.start_plan != nullptr) {
+    check_plan_shape(scenario, *request.start_plan);
+    if (!evaluate(scenario, *request.start_plan).valid)
+      throw InputError({{"keep_out.start_plan", std::string("does not pass the evaluator")}});
+  }
   return solve_to_target(scenario, settings, progress, nullptr, stop, request.served_target, &request);
 }
 
