@@ -171,13 +171,14 @@ TEST(KeepingOut, AReplanKeepsClearOfAnotherUav) {
 }
 
 // K 14, N 36 over 900 m, UAVs at one altitude so that the separation rows matter.
-FleetScenario small_drop(std::uint64_t seed, int num_uavs) {
+FleetScenario small_drop(std::uint64_t seed, int num_uavs, int num_devices = 14, int num_slots = 36) {
   GeneratorRequest request;
   request.preset = "fleet";
   request.seed = seed;
-  request.overrides = {{"K", "14"},          {"N", "36"},       {"M", std::to_string(num_uavs)},
-                       {"area", "900"},       {"start_max", "10"}, {"end_min", "14"},
-                       {"end_max", "30"},     {"uav_altitude_step_m", "0"}};
+  request.overrides = {{"K", std::to_string(num_devices)}, {"N", std::to_string(num_slots)},
+                       {"M", std::to_string(num_uavs)},    {"area", "900"},
+                       {"start_max", "10"},                {"end_min", "14"},
+                       {"end_max", std::to_string(num_slots - 6)}, {"uav_altitude_step_m", "0"}};
   return generate_fleet_scenario(request);
 }
 
@@ -207,11 +208,12 @@ TEST(FleetJoint, ServesAtLeastThePartitionedPlanFdAndHd) {
   }
 }
 
-TEST(FleetJoint, MaxThroughputKeepsTheServedCountAndTheBits) {
-  const FleetScenario fleet = small_drop(2, 2);
+TEST(FleetJoint, MaxThroughputKeepsTheServedCountAndTheBitsAndARequiredCount) {
+  const FleetScenario fleet = small_drop(2, 2, 8, 36);
   Settings settings;
   settings.duplex = Duplex::HD;
   settings.objective = Objective::MaxThroughput;
+  settings.throughput_max_iterations = 30;  // cheap: the comparison holds at any iteration cap
   const FleetSolveResult partitioned = solve_fleet(fleet, FleetMethod::Partitioned, settings);
   const FleetSolveResult joint = solve_fleet(fleet, FleetMethod::Sca, settings);
   expect_certified_and_apart(fleet, joint);
@@ -220,6 +222,14 @@ TEST(FleetJoint, MaxThroughputKeepsTheServedCountAndTheBits) {
   if (joint.evaluation.served == partitioned.evaluation.served) {
     EXPECT_GE(joint.evaluation.total_throughput_bits, partitioned.evaluation.total_throughput_bits);
   }
+  // A required served count the fleet cannot meet: no plan, unless fewer are allowed.
+  settings.min_served = fleet.num_devices() + 1;
+  const FleetSolveResult too_many = solve_fleet(fleet, FleetMethod::Sca, settings);
+  EXPECT_EQ(too_many.status, SolveStatus::TooFewServed) << too_many.message;
+  settings.allow_fewer = true;
+  const FleetSolveResult fewer = solve_fleet(fleet, FleetMethod::Sca, settings);
+  expect_certified_and_apart(fleet, fewer);
+  EXPECT_NE(fewer.message.find("cannot serve"), std::string::npos) << fewer.message;
 }
 
 TEST(FleetJoint, HoldsATinyTimeLimit) {

@@ -214,8 +214,11 @@ struct FleetSolveResult {
 // Plans a fleet by `method`, each UAV's share by solve() with `settings` (its method is set
 // from `method`; settings.method must be SCA, the default). Sca starts from Partitioned (half
 // of the time limit) and re-plans UAVs beside the others while the certified fleet plan
-// gains (docs/ALGORITHM.md "Fleets"). The time limit is shared out over the UAVs in turn; max-throughput keeps each UAV's own max-served count (settings.min_served
-// must be -1 when M > 1). Bad input throws InputError as solve() does.
+// gains (docs/ALGORITHM.md "Fleets"). The time limit is shared out over the UAVs in turn.
+// Max-throughput keeps each UAV's own max-served count; settings.min_served (-1 = none) is
+// a fleet's required served count for Sca only (status TooFewServed when it cannot be met,
+// unless allow_fewer) and must be -1 for the other methods when M > 1. Bad input throws
+// InputError as solve() does.
 FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
                              const ProgressCallback& progress = {}, const std::atomic<bool>* stop = nullptr);
 std::string fleet_provenance_json_text(const std::string& tool, FleetMethod method, const Settings& settings,

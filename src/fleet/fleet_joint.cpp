@@ -28,8 +28,11 @@ constexpr double kStartShare = 0.5;
 // Relative throughput gain that counts as "more" in max-throughput (below it is noise).
 constexpr double kThroughputGain = 1e-9;
 
-bool better(const FleetEvaluation& candidate, const FleetEvaluation& current, bool throughput) {
-  if (candidate.served != current.served) return candidate.served > current.served;
+// Max-served: more served. Max-throughput: more served up to the required count `required`
+// (-1 = no count: every device counts), then more bits in total.
+bool better(const FleetEvaluation& candidate, const FleetEvaluation& current, bool throughput, int required) {
+  auto counted = [&](int served) { return throughput && required >= 0 ? std::min(served, required) : served; };
+  if (counted(candidate.served) != counted(current.served)) return counted(candidate.served) > counted(current.served);
   return throughput &&
          candidate.total_throughput_bits > current.total_throughput_bits * (1.0 + kThroughputGain) + 1e-9;
 }
@@ -85,7 +88,17 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
   const bool throughput = settings.objective == Objective::MaxThroughput;
 
   // The start: the partitioned plan (and the fleet bound), within its share of the limit.
+  // The required served count of max-throughput is the fleet's; each UAV keeps its own.
+  const int required = throughput ? settings.min_served : -1;
+  if (num_uavs > 1 && required > num_devices && !settings.allow_fewer) {
+    FleetSolveResult refused;
+    refused.status = SolveStatus::TooFewServed;
+    refused.message = "cannot serve " + std::to_string(required) + " devices (the scenario has only " +
+                      std::to_string(num_devices) + ")";
+    return refused;
+  }
   Settings start_settings = settings;
+  if (num_uavs > 1) start_settings.min_served = -1;  // one UAV: solve() itself takes it
   if (budget.limited()) start_settings.time_limit_s = kStartShare * settings.time_limit_s;
   FleetSolveResult result = solve_fleet(fleet, FleetMethod::Partitioned, start_settings, progress, stop);
   if (!has_certified_plan(result.status) || num_uavs == 1) {
@@ -169,6 +182,7 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
       request.served_target = static_cast<int>(candidates.size());
       Settings s = settings;
       s.compute_bound = false;
+      s.min_served = -1;
       // What is left, shared by the UAVs left in this round.
       if (budget.limited()) s.time_limit_s = std::max(1e-3, budget.time_left() / (num_uavs - m));
       ProgressCallback tagged;
@@ -190,7 +204,7 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
         next_evaluation = evaluate(fleet, next);
         if (!next_evaluation.valid) {
           verdict = "rejected: " + next_evaluation.violations.front().constraint;
-        } else if (!better(next_evaluation, evaluation, throughput)) {
+        } else if (!better(next_evaluation, evaluation, throughput, required)) {
           verdict = "rejected: no gain";
         } else {
           verdict = "accepted";
@@ -227,6 +241,18 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
     notes += ", time limit reached";
   }
   result.solve_s = budget.elapsed();
+  if (required > evaluation.served) {
+    const std::string why = "cannot serve " + std::to_string(required) + " devices; the best found serves " +
+                            std::to_string(evaluation.served);
+    if (!settings.allow_fewer) {
+      result.status = SolveStatus::TooFewServed;
+      result.message = why;
+      result.plan = std::move(plan);
+      result.evaluation = std::move(evaluation);
+      return result;
+    }
+    notes += "; " + why + " (allow_fewer)";
+  }
   finish_fleet_result(fleet, FleetMethod::Sca, settings, stop, status, notes, std::move(plan), std::move(evaluation),
                       result);
   return result;

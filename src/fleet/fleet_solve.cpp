@@ -299,10 +299,10 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
   require_valid(settings);
   if (settings.method != Method::SCA)
     throw InputError({{"method", std::string("a fleet's method is given by FleetMethod; leave Settings::method at \"sca\"")}});
-  if (settings.min_served >= 0 && fleet.num_uavs() > 1)
-    throw InputError({{"min_served", std::string("is for one UAV: a fleet's max-throughput keeps each UAV's own "
-                                                 "max-served count (leave it at -1)")}});
   if (method == FleetMethod::Sca) return fleet_internal::solve_fleet_joint(fleet, settings, progress, stop);
+  if (settings.min_served >= 0 && fleet.num_uavs() > 1)
+    throw InputError({{"min_served", std::string("is for one UAV or the joint method (sca): a split fleet's "
+                                                 "max-throughput keeps each UAV's own max-served count (leave it at -1)")}});
   const auto start = Clock::now();
   FleetSolveResult result;
   const int num_uavs = fleet.num_uavs();
