@@ -137,7 +137,9 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
   std::vector<Inputs> last_inputs(num_uavs);
   int rounds = 0, accepted = 0, record = 0;
   bool out_of_time = false;
-  for (int round = 1; round <= kMaxRounds && !out_of_time; ++round) {
+  // Max-served at the bound already: no plan serves more.
+  const bool at_bound = !throughput && result.upper_bound >= 0 && evaluation.served >= result.upper_bound;
+  for (int round = 1; round <= kMaxRounds && !out_of_time && !at_bound; ++round) {
     ++rounds;
     bool gained = false;
     for (int m = 0; m < num_uavs; ++m) {
@@ -178,7 +180,9 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
       const Plan nothing = empty_plan(sub, settings.duplex);
       for (std::size_t i = 0; i < candidates.size(); ++i)
         if (plan.association[candidates[i]] != m) current.devices[i] = nothing.devices[i];
-      request.start_plan = &current;
+      // (It is the fleet evaluator's part of UAV m, so the single evaluator passes it; if it
+      // ever did not, Psi^(0) on the current trajectory is the start.)
+      if (evaluate(sub, current).valid) request.start_plan = &current;
       request.served_target = static_cast<int>(candidates.size());
       Settings s = settings;
       s.compute_bound = false;
@@ -233,8 +237,9 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
     if (!gained) break;
   }
 
-  std::string notes = " joint: " + std::to_string(rounds) + " rounds, " + std::to_string(accepted) +
-                      " re-plans accepted (partitioned served " + std::to_string(start_served) + ")";
+  std::string notes = at_bound ? " joint: the partitioned plan serves the bound, no rounds needed"
+                               : " joint: " + std::to_string(rounds) + " rounds, " + std::to_string(accepted) +
+                                     " re-plans accepted (partitioned served " + std::to_string(start_served) + ")";
   SolveStatus status = start_status;
   if (out_of_time && !budget.stop_requested()) {
     status = worse_status(status, SolveStatus::TimeLimit);
