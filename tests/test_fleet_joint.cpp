@@ -245,3 +245,25 @@ TEST(FleetJoint, HoldsATinyTimeLimit) {
 
 }  // namespace
 }  // namespace uavrelay
+
+namespace uavrelay {
+namespace {
+
+TEST(FleetJoint, RefusesADeliveryTargetNamingTheField) {
+  GeneratorRequest request;
+  request.preset = "fleet";
+  request.overrides = {{"K", "6"}, {"N", "36"}, {"M", "2"}, {"area", "600"}, {"end_min", "14"}, {"end_max", "30"}};
+  const FleetScenario fleet = generate_fleet_scenario(request);
+  Settings settings;
+  settings.delivery_target = 0.9;
+  try {
+    solve_fleet(fleet, FleetMethod::Sca, settings);
+    ADD_FAILURE() << "accepted a delivery target";
+  } catch (const InputError& error) {
+    ASSERT_FALSE(error.problems().empty());
+    EXPECT_EQ(error.problems()[0].path, "delivery_target");
+  }
+}
+
+}  // namespace
+}  // namespace uavrelay

@@ -90,6 +90,9 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
   // The start: the partitioned plan (and the fleet bound), within its share of the limit.
   // The required served count of max-throughput is the fleet's; each UAV keeps its own.
   const int required = throughput ? settings.min_served : -1;
+  if (num_uavs > 1 && settings.delivery_target > 0)
+    throw InputError({{"delivery_target", std::string("is not available with the joint fleet method (sca); use "
+                                                      "the method \"partitioned\", which plans each UAV's share for it")}});
   if (num_uavs > 1 && required > num_devices && !settings.allow_fewer) {
     FleetSolveResult refused;
     refused.status = SolveStatus::TooFewServed;

@@ -59,8 +59,8 @@ class Engine {
   // What every subproblem of this solve shares: the method's fixed variables, the variants.
   SubproblemSpec base_spec(const std::vector<bool>& active) const;
 
-  // Psi^(0): the straight line (or the keep-out request's start trajectory) with the equal shares of docs/MODEL.md in every active device's
-  // windows and no bits yet (r = 0, lambda = 0). It is feasible for (P13) by construction,
+  // Psi^(0): the straight line (or the keep-out request's start trajectory) with the equal
+  // shares of docs/MODEL.md in every active device's windows and no bits yet (r = 0, lambda = 0). It is feasible for (P13) by construction,
   // so (P13_1) is not needed to find a start (see docs/ALGORITHM.md).
   Iterate initial_point(const std::vector<bool>& active) const;
 
