@@ -219,6 +219,9 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
           ++accepted;
           plan = std::move(next);
           result.per_uav[m] = replanned;
+          // It flies its re-planned path now, no longer its straight line.
+          auto& straight = result.straightened_uavs;
+          straight.erase(std::remove(straight.begin(), straight.end(), fleet.uavs[m].id), straight.end());
         }
       }
       if (progress) {
