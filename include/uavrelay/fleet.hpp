@@ -181,11 +181,13 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
 // ---- Planning ----
 
 enum class FleetMethod {
+  Sca,              // joint: rounds over the UAVs from the partitioned plan, each re-planned beside
+                    // the others (docs/ALGORITHM.md "Fleets"); never serves fewer than Partitioned
   Partitioned,      // devices split first (partition_devices), each UAV planned alone by solve()
   FixedTrajectory,  // the same split; every UAV on its straight line, resources optimized
   FixedResources,   // the same split; equal shares 1/K_m per UAV, trajectories optimized
 };
-const char* to_string(FleetMethod method);  // "partitioned", "fixed-trajectory", "fixed-resources"
+const char* to_string(FleetMethod method);  // "sca", "partitioned", "fixed-trajectory", "fixed-resources"
 FleetMethod fleet_method_from_string(const std::string& text);  // throws InputError ("method")
 
 // The split of docs/ALGORITHM.md "Fleets": association[k] = UAV index (never -1). Each UAV may
@@ -210,9 +212,13 @@ struct FleetSolveResult {
 };
 
 // Plans a fleet by `method`, each UAV's share by solve() with `settings` (its method is set
-// from `method`; settings.method must be SCA, the default). The time limit is shared out over
-// the UAVs in turn; max-throughput keeps each UAV's own max-served count (settings.min_served
-// must be -1 when M > 1). Bad input throws InputError as solve() does.
+// from `method`; settings.method must be SCA, the default). Sca starts from Partitioned (half
+// of the time limit) and re-plans UAVs beside the others while the certified fleet plan
+// gains (docs/ALGORITHM.md "Fleets"). The time limit is shared out over the UAVs in turn.
+// Max-throughput keeps each UAV's own max-served count; settings.min_served (-1 = none) is
+// a fleet's required served count for Sca only (status TooFewServed when it cannot be met,
+// unless allow_fewer) and must be -1 for the other methods when M > 1. Bad input throws
+// InputError as solve() does.
 FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, const Settings& settings,
                              const ProgressCallback& progress = {}, const std::atomic<bool>* stop = nullptr);
 std::string fleet_provenance_json_text(const std::string& tool, FleetMethod method, const Settings& settings,
