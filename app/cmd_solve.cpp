@@ -1,4 +1,5 @@
 // `uavrelay solve`: plan a mission (max-served or max-throughput, FD or HD, any method).
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "cmd_fleet.hpp"
 #include "commands.hpp"
 #include "uavrelay/fleet.hpp"
+#include "uavrelay/interrupt.hpp"
 #include "uavrelay/solve.hpp"
 
 namespace uavrelay::cli {
@@ -31,6 +33,8 @@ SettingsRequest solve_settings_request(const SolveArgs& o, Method method) {
 }
 
 namespace {
+
+constexpr int kExitInterrupted = 130;  // Ctrl-C (SIGINT), as a shell reports a process it ended
 
 void print_summary(const Scenario& scenario, const Settings& settings, const SolveResult& r) {
   std::printf("%-22s %s\n", "scenario", scenario.name.c_str());
@@ -96,7 +100,16 @@ int run_solve(const SolveArgs& o) {
                    r.subproblem_status.c_str(), solver.c_str(), r.subproblem_iterations, r.elapsed_s);
     };
   }
-  SolveResult result = solve(scenario, settings, progress, has_start ? &start : nullptr);
+  // Ctrl-C stops the solve within a Newton step; it then ends as at its time limit, and its
+  // certified plan is written (exit 130). A second Ctrl-C ends the process at once.
+  std::atomic<bool> stop{false};
+  SolveResult result;
+  bool interrupted = false;
+  {
+    const StopOnInterrupt ctrl_c(stop);
+    result = solve(scenario, settings, progress, has_start ? &start : nullptr, &stop);
+    interrupted = StopOnInterrupt::interrupted();
+  }
   if (!o.log_path.empty()) {
     std::ofstream log(o.log_path);
     if (!log) throw IoError(o.log_path, "cannot open file for writing (--log)");
@@ -107,13 +120,13 @@ int run_solve(const SolveArgs& o) {
   print_summary(scenario, settings, result);
   if (!has_certified_plan(result.status)) {
     std::fprintf(stderr, "error: solver failed (%s): %s\n", to_string(result.status), result.message.c_str());
-    return kExitSolverFailed;
+    return interrupted ? kExitInterrupted : kExitSolverFailed;
   }
   // A plan that serves nobody after a failed subproblem is the solver failing, not an answer.
   if (result.status == SolveStatus::SubproblemFailed && result.evaluation.served == 0) {
     std::fprintf(stderr, "error: solver failed (%s) and its last certified point serves no device; no plan written: %s\n",
                  to_string(result.status), result.message.c_str());
-    return kExitSolverFailed;
+    return interrupted ? kExitInterrupted : kExitSolverFailed;
   }
   if (!result.evaluation.valid) {  // the library certifies; this is the last line of defence
     std::fprintf(stderr, "error: the plan did not pass the evaluator; not written\n");
@@ -123,6 +136,10 @@ int run_solve(const SolveArgs& o) {
   result.plan.provenance_json = solve_provenance_json_text("uavrelay solve", settings, result);
   write_plan(result.plan, out);
   std::printf("%-22s %s\n", "plan", out.c_str());
+  if (interrupted) {
+    std::fprintf(stderr, "interrupted (Ctrl-C): the plan written is the best certified one found so far\n");
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 

@@ -2,6 +2,7 @@
 // sparse LDL^T on matrices whose solutions can be checked.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -174,6 +175,32 @@ TEST(InteriorPoint, IterationLimitIsReportedWithTheLastPoint) {
   EXPECT_EQ(r.x.size(), 2u);
 }
 
+// The caller's stop flag ends the solve at the next check (here set during the third Newton
+// step's evaluations) with status Interrupted and the last iterate; it used to be read only
+// between SCA iterations, so one subproblem of minutes held Ctrl-C.
+TEST(InteriorPoint, StopFlagEndsTheSolveWithinANewtonStep) {
+  LambdaProgram p = disc_program();
+  std::atomic<bool> stop{false};
+  int evaluations = 0;
+  const auto rows = p.g;
+  p.g = [&](const double* x, double* g) {
+    rows(x, g);
+    if (++evaluations == 6) stop = true;
+  };
+  IpmSettings settings;
+  settings.stop = &stop;
+  const IpmResult r = solve(p, {0.0, 0.0}, settings);
+  EXPECT_EQ(r.status, IpmStatus::Interrupted) << r.message;
+  EXPECT_LE(r.iterations, 4);
+  ASSERT_EQ(r.x.size(), 2u);
+  EXPECT_TRUE(std::isfinite(r.x[0]) && std::isfinite(r.x[1]));
+  // Set before the call: no Newton step at all.
+  evaluations = 0;
+  const IpmResult at_once = solve(p, {0.0, 0.0}, settings);
+  EXPECT_EQ(at_once.status, IpmStatus::Interrupted);
+  EXPECT_EQ(at_once.iterations, 0);
+}
+
 // Rows that cannot be evaluated at the start (NaN) end the solve at once with the reason, and
 // the result is whole: it used to read the bound multipliers before they existed (a crash).
 TEST(InteriorPoint, RowsNotFiniteAtTheStartIsAnEvaluationFailure) {
@@ -235,6 +262,14 @@ TEST(QuasiDefiniteLdl, SolvesARandomQuasiDefiniteSystem) {
   ldl.multiply(slots, x.data(), back.data());
   for (int i = 0; i < dim; ++i) EXPECT_NEAR(back[i], b[i], 1e-10);
   EXPECT_GE(ldl.factor_nonzeros(), 0);
+  // A stop check that says stop ends the factorization (and an analysis) early, and says so.
+  ldl.set_stop_check([] { return true; });
+  EXPECT_FALSE(ldl.factor(slots, 1e-13, 1e-8, replaced));
+  EXPECT_TRUE(ldl.stopped());
+  QuasiDefiniteLdl stopped;
+  stopped.set_stop_check([] { return true; });
+  EXPECT_FALSE(stopped.analyze(dim, rows, cols));
+  EXPECT_TRUE(stopped.stopped());
 }
 
 }  // namespace

@@ -140,8 +140,10 @@ TEST(SubproblemSolver, AFeasibleStopGoesToIpoptOnlyWhenBelowItsExpansionPoint) {
   // Above ipopt_fallback_max_variables, or once the budget is spent, nothing goes to Ipopt.
   settings.ipopt_fallback_max_variables = 0;
   EXPECT_EQ(make_subproblem_solver(settings)->solve(request, Budget{}).status, first.status);
+  // A stop already requested reaches the interior-point method too: it takes no step, and
+  // nothing goes to Ipopt.
   std::atomic<bool> stop{true};
-  EXPECT_EQ(solver->solve(request, Budget(0, &stop)).status, first.status);
+  EXPECT_EQ(solver->solve(request, Budget(0, &stop)).status, "ipm:Interrupted");
 }
 
 }  // namespace

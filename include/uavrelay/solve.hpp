@@ -303,9 +303,9 @@ using ProgressCallback = std::function<void(const IterationRecord&)>;
 
 // Plans a mission. `start` (optional) is a plan to start max-throughput from instead of
 // solving max-served first.
-// `stop` (optional) lets the caller end a solve early (e.g. on Ctrl-C): it is read between
-// SCA iterations (a running subproblem is not cut short), and may be set from the progress
-// callback or from another thread. Once it is true the solve winds down as at its time limit
+// `stop` (optional) lets the caller end a solve early (e.g. on Ctrl-C, interrupt.hpp): it is
+// read between SCA iterations and inside a subproblem (every Newton step, and between the parts
+// of a long one), and may be set from the progress callback, another thread or a signal handler. Once it is true the solve winds down as at its time limit
 // (no more subproblems; the best point so far is certified, which costs evaluator calls only)
 // and returns SolveStatus::Interrupted with a certified plan.
 //

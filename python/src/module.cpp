@@ -20,6 +20,7 @@
 
 #include "uavrelay/channel.hpp"
 #include "uavrelay/evaluate.hpp"
+#include "uavrelay/interrupt.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/simulate.hpp"
@@ -282,9 +283,11 @@ SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const 
     throw InputError(problems);
   }
 
-  // Every SCA iteration: take the GIL briefly, run pending signal handlers (Ctrl-C raises
-  // KeyboardInterrupt there) and the user's callback; an exception, or the callback returning
-  // True, sets the stop flag, and the solve winds down (solve.hpp) before it is re-raised.
+  // Ctrl-C sets the stop flag at once (StopOnInterrupt, uavrelay/interrupt.hpp): the solve
+  // winds down within a Newton step and KeyboardInterrupt is raised when it returns. Every SCA
+  // iteration: take the GIL briefly, run pending signal handlers and the user's callback; an
+  // exception, or the callback returning True, sets the stop flag, and the solve winds down
+  // (solve.hpp) before it is re-raised.
   std::atomic<bool> stop{false};
   std::exception_ptr raised;
   const ProgressCallback callback = [&](const IterationRecord& record) {
@@ -303,10 +306,12 @@ SolveResult py_solve(const Scenario& scenario, const std::string& duplex, const 
     // Solves from several Python threads run one at a time (Ipopt's MUMPS is not thread-safe;
     // parallel sweeps use processes: `uavrelay sweep --jobs`, multiprocessing). guards.hpp.
     const python::SolveLock lock;
+    const StopOnInterrupt ctrl_c(stop);  // after the lock: the running solve's flag is this one
     py::gil_scoped_release release;
     result = solve(scenario, settings, callback, start, &stop);
   }
   if (raised) std::rethrow_exception(raised);
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // a Ctrl-C after the last callback
   if (has_certified_plan(result.status)) {
     result.plan.scenario = scenario.name;
     result.plan.provenance_json = solve_provenance_json_text("uavrelay python solve", settings, result);

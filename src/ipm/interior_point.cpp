@@ -23,6 +23,7 @@ const char* to_string(IpmStatus status) {
     case IpmStatus::SolvedAcceptable: return "Solved_To_Acceptable_Level";
     case IpmStatus::IterationLimit: return "Iteration_Limit";
     case IpmStatus::TimeLimit: return "Time_Limit";
+    case IpmStatus::Interrupted: return "Interrupted";
     case IpmStatus::Infeasible: return "Infeasible";
     case IpmStatus::Unbounded: return "Unbounded";
     case IpmStatus::NumericalFailure: return "Numerical_Failure";
@@ -99,7 +100,11 @@ void InteriorPoint::scale_rows() {
 
 // The KKT pattern (upper triangle, variables first, then inequalities, then equalities) and
 // the place of every Hessian and Jacobian value in it.
-void InteriorPoint::analyze() {
+bool InteriorPoint::must_stop() const {
+  return stop_requested() || (settings_.time_limit_s > 0 && seconds_since(started_) > settings_.time_limit_s);
+}
+
+bool InteriorPoint::analyze() {
   const auto started = Clock::now();
   std::vector<int> rows, cols;
   const std::size_t nh = shape_.hessian_rows.size();
@@ -130,7 +135,10 @@ void InteriorPoint::analyze() {
     if (second_ineq[r] >= 0) use(second_ineq[r], ineq_[second_ineq[r]].sign * ineq_[second_ineq[r]].scale);
     if (equality[r] >= 0) use(mi_ + equality[r], eq_[equality[r]].scale);
   }
-  ldl_.analyze(dim_, rows, cols);
+  if (must_stop() || !ldl_.analyze(dim_, rows, cols)) {
+    analyze_s_ += seconds_since(started);
+    return false;
+  }
   hess_slot_.assign(nh, -1);
   for (std::size_t h = 0; h < nh; ++h)
     if (hess_entry[h] >= 0) hess_slot_[h] = ldl_.slot_of_entry()[hess_entry[h]];
@@ -140,6 +148,7 @@ void InteriorPoint::analyze() {
   std::fill(signs.begin(), signs.begin() + nf_, 1);
   ldl_.set_pivot_signs(signs);
   analyze_s_ += seconds_since(started);
+  return true;
 }
 
 bool InteriorPoint::evaluate(bool with_derivatives) {
@@ -233,6 +242,10 @@ bool InteriorPoint::factor(double& regularization) {
       factor_s_ += seconds_since(started);
       return true;
     }
+    if (ldl_.stopped()) {
+      stopped_ = true;
+      break;
+    }
     regularization = std::max(regularization * 100.0, 1e-8);
     dual_regularization_ *= 10.0;
   }
@@ -275,6 +288,10 @@ void InteriorPoint::direction(const std::vector<double>& cs, const std::vector<d
       break;  // diverging: keep the best
     }
     if (worst <= 1e-14 * rhs_norm || step >= settings_.refinement_steps) break;
+    if (must_stop()) {  // run() takes no step with this direction
+      stopped_ = true;
+      break;
+    }
     ldl_.solve(residual.data());
     for (int k = 0; k < dim_; ++k) sol[k] += residual[k];
   }

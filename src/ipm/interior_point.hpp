@@ -12,6 +12,7 @@
 // scaled once (largest gradient entry <= max_row_gradient at the start). Private to the library.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,14 @@ struct IpmSettings {
   double tolerance = 1e-8;
   double feasibility_tolerance = 1e-8;
   int max_iterations = 200;
-  double time_limit_s = 0;  // wall-clock seconds, 0 = none; checked before every Newton step
+  // Wall-clock seconds from the call, 0 = none: checked before every Newton step (with the
+  // step's predicted cost), and, with `stop`, between the stages of the start, between the
+  // factorization attempts and refinement steps and every few hundred columns of a
+  // factorization, so that neither a deadline nor a stop waits for a whole Newton step.
+  double time_limit_s = 0;
+  // The caller's stop flag (nullptr = none): once true the solve ends with status Interrupted
+  // and its last iterate.
+  const std::atomic<bool>* stop = nullptr;
   // Start: variables pushed this far inside their bounds (relative, as Ipopt's bound_push),
   // slacks at least this, and every complementarity product equal to initial_mu.
   double bound_push = 1e-2;
@@ -58,7 +66,7 @@ struct IpmSettings {
   double acceptable_tolerance = 1e-6;
 };
 
-enum class IpmStatus { Solved, SolvedAcceptable, IterationLimit, TimeLimit, Infeasible, Unbounded, NumericalFailure, EvaluationFailure };
+enum class IpmStatus { Solved, SolvedAcceptable, IterationLimit, TimeLimit, Interrupted, Infeasible, Unbounded, NumericalFailure, EvaluationFailure };
 const char* to_string(IpmStatus status);
 
 // One Newton step, as Clarabel's and OSQP's per-iteration info.

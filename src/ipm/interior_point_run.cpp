@@ -15,7 +15,11 @@ const char* InteriorPoint::initialize(const std::vector<double>& x0) {
   w_.assign(me_, 0.0);
   if (!evaluate(true)) return "the rows are not finite at the start";
   scale_rows();
-  analyze();
+  // The start of a huge program (the analysis takes seconds at K 5,000) stops between stages.
+  if (must_stop() || !analyze()) {
+    stopped_ = true;
+    return "stopped before the first Newton step";
+  }
   h_.assign(mi_, 0.0);
   e_.assign(me_, 0.0);
   rd_.assign(nf_, 0.0);
@@ -62,6 +66,7 @@ bool InteriorPoint::terminated(int it, const IpmIteration& rec, double elapsed_s
     if (message != nullptr) result.message = message;
     return true;
   };
+  if (stop_requested()) return stop(IpmStatus::Interrupted, "stop requested");
   if (primal_residual_ <= tol && dual_residual_ <= tol && largest_complementarity() <= 10 * tol &&
       unscaled_violation(g_) <= settings_.feasibility_tolerance)
     return stop(IpmStatus::Solved, nullptr);
@@ -222,6 +227,12 @@ bool InteriorPoint::line_search(double merit_barrier, double& penalty, double& a
   const double merit0 = merit(0.0, false);
   bool finite = false;
   for (int backtrack = 0; backtrack < 40; ++backtrack) {
+    if (backtrack > 0 && must_stop()) {  // each trial evaluates every row (0.2 s at K 5,000)
+      stopped_ = true;
+      x_ = x_trial_;
+      g_ = g_saved_;
+      return false;
+    }
     for (int f = 0; f < nf_; ++f) x_[var_of_free_[f]] = x_trial_[var_of_free_[f]] + ap * dx_[f];
     if (!evaluate(false)) {
       ap *= 0.5;
@@ -257,8 +268,9 @@ void InteriorPoint::take_dual_step(double ap, double ad) {
 IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   const auto started = Clock::now();
   IpmResult result;
+  started_ = started;
   if (const char* failure = initialize(x0)) {
-    result.status = IpmStatus::EvaluationFailure;
+    result.status = !stopped_ ? IpmStatus::EvaluationFailure : stop_requested() ? IpmStatus::Interrupted : IpmStatus::TimeLimit;
     result.message = failure;
     fill_result(result);
     return result;
@@ -283,7 +295,17 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     if (terminated(it, rec, seconds_since(started), loop, result)) break;
 
     last_regularization_ = loop.regularization;
+    // A stage stopped early (must_stop) leaves the iterate as it was: it is the result.
+    auto stopped_in_step = [&] {
+      result.history.push_back(rec);
+      result.status = stop_requested() ? IpmStatus::Interrupted : IpmStatus::TimeLimit;
+      result.message = stop_requested() ? "stop requested during a Newton step" : "time limit during a Newton step";
+    };
     if (!factor(loop.regularization)) {
+      if (stopped_) {
+        stopped_in_step();
+        break;
+      }
       result.history.push_back(rec);
       result.status = IpmStatus::NumericalFailure;
       result.message = "the KKT matrix could not be factored";
@@ -294,6 +316,10 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     const double sigma = settings_.predictor_corrector && complementarity_pairs_ > 0
                              ? predictor_corrector_direction(mu, loop.barrier)
                              : barrier_direction(mu, loop.barrier);
+    if (stopped_) {
+      stopped_in_step();
+      break;
+    }
     rec.sigma = sigma;
     rec.linear_residual = linear_residual_;
     rec.regularized_pivots = regularized_pivots_;
@@ -301,6 +327,10 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
     step_lengths(loop.barrier, ap, ad);
     const double merit_barrier = settings_.predictor_corrector ? std::max(sigma * mu, 0.0) : loop.barrier;
     if (!line_search(merit_barrier, loop.penalty, ap)) {
+      if (stopped_) {
+        stopped_in_step();
+        break;
+      }
       result.history.push_back(rec);
       result.status = IpmStatus::EvaluationFailure;
       result.message = "the rows are not finite along the step";

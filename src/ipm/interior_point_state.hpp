@@ -33,7 +33,9 @@ inline double step_to_boundary(const std::vector<double>& v, const std::vector<d
 class InteriorPoint {
  public:
   InteriorPoint(const ConvexProgram& program, const IpmSettings& settings)
-      : program_(program), shape_(program.shape()), settings_(settings) {}
+      : program_(program), shape_(program.shape()), settings_(settings) {
+    ldl_.set_stop_check([this] { return must_stop(); });
+  }
 
   IpmResult run(const std::vector<double>& x0);
 
@@ -45,7 +47,7 @@ class InteriorPoint {
 
   void classify(const std::vector<double>& x0);
   void scale_rows();
-  void analyze();
+  bool analyze();  // false: stopped (must_stop)
   bool evaluate(bool with_derivatives);
   void residuals();
   bool factor(double& regularization);
@@ -55,6 +57,10 @@ class InteriorPoint {
   double largest_complementarity() const;
   double unscaled_violation(const std::vector<double>& g) const;
   void fill_result(IpmResult& result) const;
+  // The caller's stop flag is set, or the time limit has passed: what the long stages (the
+  // start, a factorization, the refinement, the line search) test between their parts.
+  bool must_stop() const;
+  bool stop_requested() const { return settings_.stop != nullptr && settings_.stop->load(std::memory_order_relaxed); }
 
   // The stages of run(), as Clarabel's solve() reads.
   // What carries over from one Newton step to the next.
@@ -101,6 +107,8 @@ class InteriorPoint {
   std::vector<double> cs_, cl_, cu_, dx_aff_, ds_aff_, dy_aff_, dzl_aff_, dzu_aff_, x_trial_, g_saved_;
   double primal_residual_ = 0, dual_residual_ = 0;
   double evaluate_s_ = 0, factor_s_ = 0, analyze_s_ = 0;
+  Clock::time_point started_ = Clock::now();
+  bool stopped_ = false;  // a stage ended early by must_stop()
 };
 
 }  // namespace uavrelay::ipm::detail

@@ -14,8 +14,9 @@ extern "C" {
 
 namespace uavrelay::ipm {
 
-void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std::vector<int>& cols) {
+bool QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std::vector<int>& cols) {
   dim_ = dim;
+  stopped_ = false;
   const std::size_t entries = rows.size();
   // The pattern in original indices, compressed by column, sorted, without duplicates, with
   // every diagonal entry: AMD's input (it orders A + A^T and ignores the diagonal).
@@ -34,6 +35,7 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
     ai.insert(ai.end(), col.begin(), col.end());
     ap[c + 1] = static_cast<int>(ai.size());
   }
+  if (stop_now()) return false;
   permutation_.assign(dim, 0);
   double control[AMD_CONTROL], info[AMD_INFO];
   amd_defaults(control);
@@ -47,6 +49,7 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
     // AMD only fails on memory; the identity order is still correct, just slower.
     std::iota(permutation_.begin(), permutation_.end(), 0);
   }
+  if (stop_now()) return false;
   inverse_permutation_.assign(dim, 0);
   for (int k = 0; k < dim; ++k) inverse_permutation_[permutation_[k]] = k;
 
@@ -74,6 +77,7 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
     column_start_[c + 1] = static_cast<int>(row_index_.size());
   }
 
+  if (stop_now()) return false;
   factor_column_start_.assign(dim + 1, 0);
   parent_.assign(dim, 0);
   column_count_.assign(dim, 0);
@@ -89,6 +93,7 @@ void QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
   numeric_work_.assign(dim, 0.0);
   pattern_work_.assign(dim, 0);
   work_.assign(dim, 0.0);
+  return true;
 }
 
 void QuasiDefiniteLdl::set_pivot_signs(const std::vector<int>& signs) {
@@ -102,12 +107,17 @@ void QuasiDefiniteLdl::set_pivot_signs(const std::vector<int>& signs) {
 bool QuasiDefiniteLdl::factor(const std::vector<double>& values, double dynamic_threshold, double dynamic_pivot,
                               int& regularized_pivots) {
   regularized_pivots = 0;
+  stopped_ = false;
   if (static_cast<int>(pivot_sign_.size()) != dim_) pivot_sign_.assign(dim_, 1);
   column_fill_.assign(dim_, 0);
   std::vector<double>& y = numeric_work_;
   std::vector<int>& pattern = pattern_work_;
   std::vector<int>& flag = flag_work_;
+  // The stop check every 256 columns: cheap against the columns' work, and often enough that a
+  // stop holds within a small part of one factorization.
+  constexpr int kColumnsPerStopCheck = 256;
   for (int k = 0; k < dim_; ++k) {
+    if (k % kColumnsPerStopCheck == 0 && stop_now()) return false;
     // Scatter column k of the upper triangle into y and find the pattern of row k of L.
     y[k] = 0.0;
     int top = dim_;

@@ -5,6 +5,7 @@
 // (Vanderbei 1995). Wraps SuiteSparse AMD and LDL; private to the library.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 namespace uavrelay::ipm {
@@ -15,7 +16,8 @@ class QuasiDefiniteLdl {
   // matrix of size `dim`, duplicates allowed (their values are summed). Every diagonal entry is
   // added whether listed or not. After analyze(), slot_of_entry()[e] is where entry e's value
   // goes in the value array that factor() and multiply() read.
-  void analyze(int dim, const std::vector<int>& rows, const std::vector<int>& cols);
+  // False only when the stop check (set_stop_check) asked to stop between its stages.
+  bool analyze(int dim, const std::vector<int>& rows, const std::vector<int>& cols);
   const std::vector<int>& slot_of_entry() const { return slot_of_entry_; }
   // Slot of diagonal entry i (always present).
   int diagonal_slot(int i) const { return diagonal_slot_[i]; }
@@ -32,8 +34,14 @@ class QuasiDefiniteLdl {
   // the factor is then of a nearby quasi-definite matrix, and refinement against the true
   // matrix recovers the accuracy.
   void set_pivot_signs(const std::vector<int>& signs);
+  // Called between the stages of analyze() and every few hundred columns of factor(): true
+  // ends them early (stopped() then says so), so that a stop or a deadline holds within a
+  // fraction of one factorization of a huge matrix. Empty = never.
+  void set_stop_check(std::function<bool()> stop_check) { stop_check_ = std::move(stop_check); }
+  bool stopped() const { return stopped_; }
+
   // Numeric LDL^T (up-looking, on the symbolic analysis) of the matrix with these slot values.
-  // False on a non-finite value. `regularized_pivots` counts the pivots replaced.
+  // False on a non-finite value or a stop. `regularized_pivots` counts the pivots replaced.
   bool factor(const std::vector<double>& values, double dynamic_threshold, double dynamic_pivot,
               int& regularized_pivots);
   // Overwrites b (original ordering) by the solution of (L D L^T) x = b.
@@ -55,6 +63,12 @@ class QuasiDefiniteLdl {
   mutable std::vector<double> work_;
   std::vector<double> numeric_work_;
   std::vector<int> pattern_work_, flag_work_, pivot_sign_, column_fill_;
+  std::function<bool()> stop_check_;
+  bool stopped_ = false;
+  bool stop_now() {
+    stopped_ = stopped_ || (stop_check_ && stop_check_());
+    return stopped_;
+  }
 };
 
 }  // namespace uavrelay::ipm

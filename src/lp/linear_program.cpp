@@ -31,16 +31,22 @@ std::mutex g_scope_mutex;
 int g_scope_depth = 0;
 struct sigaction g_previous_action {};
 bool g_installed = false;
+// The outermost scope's extra stop flag, and whether the default handler waits for a second
+// Ctrl-C; read by the handler only.
+std::atomic<std::atomic<bool>*> g_also_stop{nullptr};
+std::atomic<bool> g_hold_default_once{false};
 
 // Records the Ctrl-C for the solves and passes it on at once to the handler that was in place:
 // the default one ends the process (exit 130) right here, Python's marks KeyboardInterrupt.
 // Only async-signal-safe calls (sigaction, raise, the previous handler, itself a handler).
 extern "C" void record_interrupt(int signal_number, siginfo_t* info, void* context) {
   g_interrupted.store(true);
+  if (std::atomic<bool>* also = g_also_stop.load()) also->store(true);
   if (g_previous_action.sa_flags & SA_SIGINFO) {
     if (g_previous_action.sa_sigaction != nullptr) g_previous_action.sa_sigaction(signal_number, info, context);
   } else if (g_previous_action.sa_handler == SIG_DFL) {
-    sigaction(SIGINT, &g_previous_action, nullptr);
+    sigaction(SIGINT, &g_previous_action, nullptr);  // the next Ctrl-C ends the process
+    if (g_hold_default_once.exchange(false)) return;
     raise(SIGINT);
   } else if (g_previous_action.sa_handler != SIG_IGN) {
     g_previous_action.sa_handler(signal_number);
@@ -130,10 +136,12 @@ constexpr std::size_t kLargeNonzeros = 200000;
 
 }  // namespace
 
-InterruptScope::InterruptScope() {
+InterruptScope::InterruptScope(std::atomic<bool>* also_stop, bool hold_default_once) {
   std::lock_guard<std::mutex> lock(g_scope_mutex);
   if (g_scope_depth++ > 0) return;
   g_interrupted.store(false);
+  g_also_stop.store(also_stop);
+  g_hold_default_once.store(hold_default_once);
   struct sigaction current {};
   sigaction(SIGINT, nullptr, &current);
   g_installed = current.sa_handler != SIG_IGN;  // an ignored Ctrl-C stays ignored
@@ -148,7 +156,10 @@ InterruptScope::InterruptScope() {
 
 InterruptScope::~InterruptScope() {
   std::lock_guard<std::mutex> lock(g_scope_mutex);
-  if (--g_scope_depth > 0 || !g_installed) return;
+  if (--g_scope_depth > 0) return;
+  g_also_stop.store(nullptr);
+  g_hold_default_once.store(false);
+  if (!g_installed) return;
   sigaction(SIGINT, &g_previous_action, nullptr);
   g_installed = false;
 }

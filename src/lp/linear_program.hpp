@@ -3,6 +3,7 @@
 // max-throughput link assignment (src/sca/link_assignment.cpp).
 #pragma once
 
+#include <atomic>
 #include <utility>
 #include <vector>
 
@@ -14,9 +15,14 @@ namespace uavrelay::lp {
 // before: the default one ends the process (exit 130), Python's raises KeyboardInterrupt once
 // the call returns. Scopes nest (a count); the outermost restores the handler. An ignored
 // SIGINT stays ignored. interrupted() stays true until the next outermost scope begins.
+//
+// The outermost scope may also name a stop flag to set on SIGINT (a solve's, solve.hpp), and
+// ask that the default handler be held back once: then the first Ctrl-C only sets the flags
+// (the solve winds down and its caller reports) and the second ends the process as before.
 class InterruptScope {
  public:
-  InterruptScope();
+  InterruptScope() : InterruptScope(nullptr, false) {}
+  InterruptScope(std::atomic<bool>* also_stop, bool hold_default_once);
   ~InterruptScope();
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;

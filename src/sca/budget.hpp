@@ -65,6 +65,9 @@ class Budget {
     return limited() ? deadline_s_ - elapsed() : std::numeric_limits<double>::infinity();
   }
   bool stop_requested() const { return stop_ != nullptr && stop_->load(std::memory_order_relaxed); }
+  // The caller's stop flag (nullptr = none), for the leaves that poll it themselves inside a
+  // subproblem (the interior-point method per Newton step, Ipopt per iteration).
+  const std::atomic<bool>* stop_flag() const { return stop_; }
   // The deadline has passed, or the caller asked to stop.
   bool expired() const { return (limited() && elapsed() >= deadline_s_) || stop_requested(); }
   // The same clock and stop flag, the deadline at `fraction` of this budget's limit.

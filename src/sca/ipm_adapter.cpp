@@ -66,6 +66,7 @@ SubproblemOutcome outcome_of(ipm::IpmStatus s) {
     case ipm::IpmStatus::SolvedAcceptable: return SubproblemOutcome::SolvedAcceptable;
     case ipm::IpmStatus::IterationLimit: return SubproblemOutcome::IterationLimit;
     case ipm::IpmStatus::TimeLimit: return SubproblemOutcome::TimeLimit;
+    case ipm::IpmStatus::Interrupted: return SubproblemOutcome::TimeLimit;  // the SCA winds down alike
     case ipm::IpmStatus::Infeasible: return SubproblemOutcome::Infeasible;
     default: return SubproblemOutcome::Failed;
   }

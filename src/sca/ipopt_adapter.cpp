@@ -23,9 +23,10 @@ using Ipopt::Number;
 
 class SubproblemTnlp : public Ipopt::TNLP {
  public:
-  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double time_limit_s)
+  SubproblemTnlp(const ConvexSubproblem& sub, const PrimalDual* warm, bool convexified_hessian, double time_limit_s,
+                 const std::atomic<bool>* stop)
       : sub_(sub), warm_(warm), jac_(jacobian_structure(sub)), hess_(hessian_structure(sub)),
-        convexified_hessian_(convexified_hessian), time_limit_s_(time_limit_s) {
+        convexified_hessian_(convexified_hessian), time_limit_s_(time_limit_s), stop_(stop) {
     sub_.bounds(xl_, xu_, gl_, gu_);
     // Which side of each row is its feasible one, once (eval_h reads it per Hessian entry).
     row_side_.resize(gl_.size(), RowSide::Other);
@@ -186,7 +187,8 @@ class SubproblemTnlp : public Ipopt::TNLP {
     // solve's wall-clock limit is enforced here (Ipopt then stops with User_Requested_Stop).
     if (time_limit_s_ > 0 && clock_.seconds() > time_limit_s_)
       return false;
-    return true;
+    // The caller's stop (Ctrl-C) likewise, at the next iteration.
+    return stop_ == nullptr || !stop_->load(std::memory_order_relaxed);
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u,
@@ -215,6 +217,7 @@ class SubproblemTnlp : public Ipopt::TNLP {
   std::vector<RowSide> row_side_;
   bool convexified_hessian_ = true;
   double time_limit_s_ = 0;
+  const std::atomic<bool>* stop_ = nullptr;
   Stopwatch clock_;
   std::vector<double> xl_, xu_, gl_, gu_;
 };
@@ -250,7 +253,7 @@ SubproblemOutcome outcome_of(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Solved_To_Acceptable_Level: return SubproblemOutcome::SolvedAcceptable;
     case Ipopt::Maximum_Iterations_Exceeded: return SubproblemOutcome::IterationLimit;
     case Ipopt::Maximum_CpuTime_Exceeded: return SubproblemOutcome::TimeLimit;
-    case Ipopt::User_Requested_Stop: return SubproblemOutcome::TimeLimit;  // only the wall-clock limit stops it
+    case Ipopt::User_Requested_Stop: return SubproblemOutcome::TimeLimit;  // the wall-clock limit or the stop flag
     case Ipopt::Infeasible_Problem_Detected: return SubproblemOutcome::Infeasible;
     default: return SubproblemOutcome::Failed;
   }
@@ -285,7 +288,8 @@ SubproblemSolution solve_with_ipopt(const ConvexSubproblem& sub, const IpoptOpti
                                     const PrimalDual* warm) {
   SubproblemSolution failed;
   try {
-    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.time_limit_s);
+    Ipopt::SmartPtr<SubproblemTnlp> tnlp = new SubproblemTnlp(sub, options.warm_start ? warm : nullptr, options.convexified_hessian, options.time_limit_s,
+                                                         options.stop);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(false);
     auto& opt = *app->Options();

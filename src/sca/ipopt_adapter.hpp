@@ -2,6 +2,7 @@
 // type escapes this header; no exception crosses into Ipopt.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@ struct IpoptOptions {
   double tolerance = 1e-7;
   int max_iterations = 1000;
   double time_limit_s = 0;  // wall-clock seconds, 0 = none (Ipopt's max_cpu_time and a check per iteration)
+  const std::atomic<bool>* stop = nullptr;  // the caller's stop flag, checked per iteration
   int print_level = 0;
   bool warm_start = false;
   std::string mu_strategy = "monotone";

@@ -43,21 +43,32 @@ std::unique_ptr<SubproblemSolver> make_subproblem_solver(const Settings& setting
 // ---- The interior-point method ----
 
 SubproblemSolution InteriorPointMethod::solve(const SubproblemRequest& request, const Budget& budget) const {
+  if (budget.expired()) {  // the subproblem's construction used the time (seconds at K 5,000)
+    SubproblemSolution none;
+    none.outcome = SubproblemOutcome::TimeLimit;
+    none.status = budget.stop_requested() ? "ipm:Interrupted" : "ipm:Time_Limit";
+    return none;
+  }
   ipm::IpmSettings settings = settings_;
   settings.time_limit_s = budget.leaf_time_limit();
+  settings.stop = budget.stop_flag();
   return solve(request.subproblem, settings);
 }
 
-SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const ipm::IpmSettings& settings) const {
+SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const ipm::IpmSettings& given) const {
   try {
+    const Stopwatch watch;
     const SubproblemProgram program(sub);
+    // The program's structure takes seconds at K 5,000: it counts against the limit.
+    ipm::IpmSettings settings = given;
+    if (settings.time_limit_s > 0) settings.time_limit_s = std::max(time_share::kLeafMin_s, settings.time_limit_s - watch.seconds());
     ipm::IpmResult r = ipm::solve(program, sub.starting_point(), settings);
     bool retried = false;
     // The fast path failed (but not on time): the merit-function line search and a linear
     // barrier decrease are slower but do not oscillate along the nearly flat directions of
     // unserved devices. The retry gets what is left of the time limit.
     if (!(r.status == ipm::IpmStatus::Solved || r.status == ipm::IpmStatus::SolvedAcceptable) &&
-        r.status != ipm::IpmStatus::TimeLimit) {
+        r.status != ipm::IpmStatus::TimeLimit && r.status != ipm::IpmStatus::Interrupted) {
       ipm::IpmSettings careful = settings;
       careful.merit_line_search = true;
       careful.barrier_power = 1.0;
@@ -83,6 +94,7 @@ SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const
 SubproblemSolution IpoptMethod::solve(const SubproblemRequest& request, const Budget& budget) const {
   IpoptOptions options = options_;
   if (budget.limited()) options.time_limit_s = budget.leaf_time_limit();
+  options.stop = budget.stop_flag();
   const bool warm_fits = request.warm != nullptr &&
                          static_cast<int>(request.warm->x.size()) == request.subproblem.num_variables();
   return solve_with_ipopt(request.subproblem, options, warm_fits ? request.warm : nullptr);
