@@ -266,7 +266,14 @@ void InteriorPoint::direction(const std::vector<double>& cs, const std::vector<d
   for (int e = 0; e < me_; ++e) rhs_[nf_ + mi_ + e] = -e_[e];
   // Solve with the regularized factor, refine against the matrix without the static terms;
   // keep the best solution seen (refinement can diverge on a nearly singular matrix).
-  std::vector<double> sol = rhs_, residual(dim_), product(dim_), best;
+  // Work vectors kept between calls (dimension 10^5-10^6 at K 100-5,000).
+  std::vector<double>& sol = refine_solution_;
+  std::vector<double>& residual = refine_residual_;
+  std::vector<double>& product = refine_product_;
+  std::vector<double>& best = refine_best_;
+  sol = rhs_;
+  residual.resize(dim_);
+  product.resize(dim_);
   ldl_.solve(sol.data());
   const double rhs_norm = std::max(inf_norm(rhs_), 1e-300);
   double best_residual = std::numeric_limits<double>::infinity();

@@ -95,6 +95,7 @@ class InteriorPoint {
   double cost_scale_ = 1;
   QuasiDefiniteLdl ldl_;
   std::vector<double> kkt_, rhs_;
+  std::vector<double> refine_solution_, refine_residual_, refine_product_, refine_best_;  // direction()
   double dual_regularization_ = 0, last_regularization_ = 0, linear_residual_ = 0;
   int regularized_pivots_ = 0;
   // The iterate.

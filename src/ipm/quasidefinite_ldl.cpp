@@ -19,22 +19,31 @@ bool QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
   stopped_ = false;
   const std::size_t entries = rows.size();
   // The pattern in original indices, compressed by column, sorted, without duplicates, with
-  // every diagonal entry: AMD's input (it orders A + A^T and ignores the diagonal).
-  std::vector<std::vector<int>> by_column(dim);
-  for (int i = 0; i < dim; ++i) by_column[i].push_back(i);
+  // every diagonal entry: AMD's input (it orders A + A^T and ignores the diagonal). Built by
+  // counting into flat arrays (one allocation, not one per column: 2 s less at K 5,000).
+  std::vector<int> ap(dim + 1, 0);
   for (std::size_t e = 0; e < entries; ++e) {
     const int r = std::min(rows[e], cols[e]), c = std::max(rows[e], cols[e]);
     if (r < 0 || c >= dim) throw std::invalid_argument("QuasiDefiniteLdl: entry outside the matrix");
-    by_column[c].push_back(r);
+    ++ap[c + 1];
   }
-  std::vector<int> ap(dim + 1, 0), ai;
+  for (int c = 0; c < dim; ++c) ap[c + 1] += ap[c] + 1;  // + the diagonal
+  std::vector<int> ai(ap[dim]);
+  {
+    std::vector<int> next(ap.begin(), ap.end() - 1);
+    for (int i = 0; i < dim; ++i) ai[next[i]++] = i;
+    for (std::size_t e = 0; e < entries; ++e) ai[next[std::max(rows[e], cols[e])]++] = std::min(rows[e], cols[e]);
+  }
+  int kept = 0;
   for (int c = 0; c < dim; ++c) {
-    auto& col = by_column[c];
-    std::sort(col.begin(), col.end());
-    col.erase(std::unique(col.begin(), col.end()), col.end());
-    ai.insert(ai.end(), col.begin(), col.end());
-    ap[c + 1] = static_cast<int>(ai.size());
+    const auto begin = ai.begin() + ap[c], end = ai.begin() + ap[c + 1];
+    std::sort(begin, end);
+    const auto last = std::unique(begin, end);
+    ap[c] = kept;
+    kept = static_cast<int>(std::copy(begin, last, ai.begin() + kept) - ai.begin());
   }
+  ap[dim] = kept;
+  ai.resize(kept);
   if (stop_now()) return false;
   permutation_.assign(dim, 0);
   double control[AMD_CONTROL], info[AMD_INFO];
@@ -53,29 +62,41 @@ bool QuasiDefiniteLdl::analyze(int dim, const std::vector<int>& rows, const std:
   inverse_permutation_.assign(dim, 0);
   for (int k = 0; k < dim; ++k) inverse_permutation_[permutation_[k]] = k;
 
-  // The permuted upper triangle: entry (i, j) goes to (min(pi, pj), max(pi, pj)).
-  std::vector<std::vector<std::pair<int, int>>> permuted(dim);  // column -> (row, entry id)
-  auto place = [&](int i, int j, int id) {
-    const int pi = inverse_permutation_[i], pj = inverse_permutation_[j];
-    permuted[std::max(pi, pj)].push_back({std::min(pi, pj), id});
-  };
-  for (int i = 0; i < dim; ++i) place(i, i, -1 - i);  // diagonal ids: -1 - i
-  for (std::size_t e = 0; e < entries; ++e) place(rows[e], cols[e], static_cast<int>(e));
+  // The permuted upper triangle: entry (i, j) goes to (min(pi, pj), max(pi, pj)); flat, by
+  // counting, as above. Each column's (row, entry id) pairs sorted; ids of diagonals -1 - i.
+  std::vector<int> start(dim + 1, 0);
+  auto column_of = [&](int i, int j) { return std::max(inverse_permutation_[i], inverse_permutation_[j]); };
+  for (int i = 0; i < dim; ++i) ++start[inverse_permutation_[i] + 1];
+  for (std::size_t e = 0; e < entries; ++e) ++start[column_of(rows[e], cols[e]) + 1];
+  for (int c = 0; c < dim; ++c) start[c + 1] += start[c];
+  std::vector<std::pair<int, int>> permuted(start[dim]);  // (row, entry id), by column
+  {
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (int i = 0; i < dim; ++i) permuted[next[inverse_permutation_[i]]++] = {inverse_permutation_[i], -1 - i};
+    for (std::size_t e = 0; e < entries; ++e) {
+      const int pi = inverse_permutation_[rows[e]], pj = inverse_permutation_[cols[e]];
+      permuted[next[std::max(pi, pj)]++] = {std::min(pi, pj), static_cast<int>(e)};
+    }
+  }
   column_start_.assign(dim + 1, 0);
   row_index_.clear();
+  row_index_.reserve(ap[dim]);
   slot_of_entry_.assign(entries, -1);
   diagonal_slot_.assign(dim, -1);
   for (int c = 0; c < dim; ++c) {
-    auto& col = permuted[c];
-    std::sort(col.begin(), col.end());
-    for (std::size_t t = 0; t < col.size(); ++t) {
-      if (t == 0 || col[t].first != col[t - 1].first) row_index_.push_back(col[t].first);
+    const auto begin = permuted.begin() + start[c], end = permuted.begin() + start[c + 1];
+    std::sort(begin, end);
+    for (auto t = begin; t != end; ++t) {
+      if (t == begin || t->first != (t - 1)->first) row_index_.push_back(t->first);
       const int slot = static_cast<int>(row_index_.size()) - 1;
-      if (col[t].second < 0) diagonal_slot_[-1 - col[t].second] = slot;
-      else slot_of_entry_[col[t].second] = slot;
+      if (t->second < 0) diagonal_slot_[-1 - t->second] = slot;
+      else slot_of_entry_[t->second] = slot;
     }
     column_start_[c + 1] = static_cast<int>(row_index_.size());
   }
+  row_index_.shrink_to_fit();
+  original_row_.resize(row_index_.size());
+  for (std::size_t t = 0; t < row_index_.size(); ++t) original_row_[t] = permutation_[row_index_[t]];
 
   if (stop_now()) return false;
   factor_column_start_.assign(dim + 1, 0);
@@ -171,7 +192,7 @@ void QuasiDefiniteLdl::multiply(const std::vector<double>& values, const double*
   for (int c = 0; c < dim_; ++c) {
     const int oc = permutation_[c];
     for (int t = column_start_[c]; t < column_start_[c + 1]; ++t) {
-      const int orow = permutation_[row_index_[t]];
+      const int orow = original_row_[t];
       const double v = values[t];
       y[orow] += v * x[oc];
       if (orow != oc) y[oc] += v * x[orow];

@@ -53,6 +53,7 @@ class QuasiDefiniteLdl {
   int dim_ = 0;
   // The permuted matrix P A P^T, upper triangle, compressed by column (LDL's input form).
   std::vector<int> column_start_, row_index_;
+  std::vector<int> original_row_;  // permutation_[row_index_[t]], for multiply()
   std::vector<int> permutation_, inverse_permutation_;  // permuted position -> original, inverse
   std::vector<int> slot_of_entry_, diagonal_slot_;
   // Symbolic factorization (elimination tree and column counts), then the numeric factor.
