@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
+#include <utility>
 
 namespace uavrelay::sca {
 
@@ -23,15 +23,17 @@ SparseStructure collect_structure(const ConvexSubproblem& sub, bool hessian) {
   rec.want_hessian = hessian;
   sub.traverse(sub.starting_point().data(), rec);
   const std::vector<std::uint64_t>& keys = rec.keys;
-  std::vector<int> order(keys.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return keys[a] < keys[b]; });
+  // (key, emission) pairs sorted: equal keys stay in emission order, as a stable sort of the
+  // emissions by key would leave them, without its indirect comparisons (1.6 s at K 5,000).
+  std::vector<std::pair<std::uint64_t, int>> sorted(keys.size());
+  for (std::size_t e = 0; e < keys.size(); ++e) sorted[e] = {keys[e], static_cast<int>(e)};
+  std::sort(sorted.begin(), sorted.end());
   // First emission of each distinct key, then distinct keys numbered by first emission.
   std::vector<int> first_of_entry(keys.size());
   std::vector<int> firsts;
-  for (std::size_t t = 0; t < order.size(); ++t) {
-    if (t == 0 || keys[order[t]] != keys[order[t - 1]]) firsts.push_back(order[t]);
-    first_of_entry[order[t]] = firsts.back();
+  for (std::size_t t = 0; t < sorted.size(); ++t) {
+    if (t == 0 || sorted[t].first != sorted[t - 1].first) firsts.push_back(sorted[t].second);
+    first_of_entry[sorted[t].second] = firsts.back();
   }
   std::sort(firsts.begin(), firsts.end());
   std::vector<int> slot_of_first(keys.size(), -1);
