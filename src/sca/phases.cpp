@@ -10,6 +10,17 @@
 
 namespace uavrelay::sca {
 
+namespace {
+
+// A subproblem without a usable point ended by the time (or the stop flag): the phase ends on
+// time, not on a failure. The backend stops a Newton step short of the deadline it predicts
+// the step would overrun, so the budget itself may not have expired yet.
+bool stopped_by_time(const Engine& engine, const Engine::Step& step) {
+  return engine.out_of_time() || step.solution.outcome == SubproblemOutcome::TimeLimit;
+}
+
+}  // namespace
+
 // Algorithm 1 / 2: the penalized relaxation (P11) solved by SCA from Psi^(0).
 PhaseResult max_served_loop(Engine& engine) {
   const Settings& settings = engine.settings();
@@ -32,7 +43,7 @@ PhaseResult max_served_loop(Engine& engine) {
     spec.mu = mu;
     Engine::Step step = engine.iterate(spec, point, penalized ? "penalty" : "relax", &warm);
     if (!step.ok) {
-      result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
+      result.status = stopped_by_time(engine, step) ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
       result.message = "subproblem: " + step.solution.status + " at SCA iteration " + std::to_string(it);
       break;
     }
@@ -143,7 +154,7 @@ PhaseResult max_throughput_loop(Engine& engine, const Iterate& start, int min_se
     }
     Engine::Step step = engine.iterate(spec, point, "throughput", &warm);
     if (!step.ok) {
-      result.status = engine.out_of_time() ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
+      result.status = stopped_by_time(engine, step) ? SolveStatus::TimeLimit : SolveStatus::SubproblemFailed;
       result.message = "subproblem: " + step.solution.status + " in the throughput phase";
       break;
     }

@@ -105,3 +105,17 @@ def test_time_limit_holds_inside_the_first_subproblem(tmp_path):
     assert completed.returncode == 0, completed.stdout + completed.stderr
     assert "status                 time-limit" in completed.stdout, completed.stdout
     assert seconds <= 1.1 * limit + 1, f"{seconds:.1f} s with --time-limit {limit}"
+
+
+def test_a_subproblem_stopped_short_of_its_deadline_ends_the_solve_on_time(tmp_path):
+    # The interior-point method stops before a Newton step it predicts would overrun the
+    # deadline (at K 2,000 one factorization takes seconds), so the budget itself has not
+    # expired yet when the phase ends: that was reported as subproblem-failed.
+    scenario = tmp_path / "k2000.json"
+    subprocess.run([cli_path(), "generate", "--preset", "fig10", "--seed", "1", "--set", "K=2000", "-o",
+                    str(scenario)], check=True, capture_output=True)
+    completed = subprocess.run([cli_path(), "solve", str(scenario), "-q", "--time-limit", "30", "-o",
+                                str(tmp_path / "k2000.plan.json")], capture_output=True, text=True, timeout=120)
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+    assert "ipm:Time_Limit" in completed.stdout, completed.stdout
+    assert "status                 time-limit" in completed.stdout, completed.stdout
