@@ -27,9 +27,9 @@ struct IpmSettings {
   double feasibility_tolerance = 1e-8;
   int max_iterations = 200;
   // Wall-clock seconds from the call, 0 = none: checked before every Newton step (with the
-  // step's predicted cost), and, with `stop`, between the stages of the start, between the
-  // factorization attempts and refinement steps and every few hundred columns of a
-  // factorization, so that neither a deadline nor a stop waits for a whole Newton step.
+  // step's predicted cost), and, like `stop`, between the stages of the start, between the
+  // refinement steps and line-search trials and every few hundred columns of a factorization,
+  // so that neither a deadline nor a stop waits for a whole Newton step.
   double time_limit_s = 0;
   // The caller's stop flag (nullptr = none): once true the solve ends with status Interrupted
   // and its last iterate.
