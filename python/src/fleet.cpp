@@ -12,6 +12,7 @@
 
 #include "guards.hpp"
 #include "uavrelay/fleet.hpp"
+#include "uavrelay/interrupt.hpp"
 
 namespace py = pybind11;
 
@@ -118,20 +119,27 @@ FleetSolveResult py_solve_fleet(const FleetScenario& fleet, const std::string& d
     }
   }
   require_valid(settings);
-  // Ctrl-C between SCA iterations stops the solve (it winds down as at a time limit).
+  // Ctrl-C sets the stop flag at once (StopOnInterrupt, uavrelay/interrupt.hpp): the solve winds
+  // down within a Newton step and KeyboardInterrupt is raised when it returns. Every SCA
+  // iteration takes the GIL briefly to run pending signal handlers, as solve() does.
   std::atomic<bool> stop{false};
   bool interrupted = false;
   const ProgressCallback callback = [&](const IterationRecord&) {
+    py::gil_scoped_acquire gil;
     if (!interrupted && PyErr_CheckSignals() != 0) {
       interrupted = true;
       stop = true;
     }
   };
-  // One solve at a time in this process, fleets included (guards.hpp): the GIL stays held
-  // here, but another thread's solve() runs without it.
-  const python::SolveLock lock;
-  FleetSolveResult result = solve_fleet(fleet, fleet_method, settings, callback, &stop);
-  if (interrupted) throw py::error_already_set();
+  FleetSolveResult result;
+  {
+    // One solve at a time in this process, fleets included (guards.hpp).
+    const python::SolveLock lock;
+    const StopOnInterrupt ctrl_c(stop);  // after the lock: the running solve's flag is this one
+    py::gil_scoped_release release;
+    result = solve_fleet(fleet, fleet_method, settings, callback, &stop);
+  }
+  if (interrupted || PyErr_CheckSignals() != 0) throw py::error_already_set();
   if (has_certified_plan(result.status)) {
     result.plan.scenario = fleet.common.name;
     result.plan.provenance_json = fleet_provenance_json_text("uavrelay python solve_fleet", fleet_method, settings, result);

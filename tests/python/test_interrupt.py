@@ -124,3 +124,28 @@ def test_a_subproblem_stopped_short_of_its_deadline_ends_the_solve_on_time(tmp_p
     assert completed.returncode == 0, completed.stdout + completed.stderr
     assert "ipm:Time_Limit" in completed.stdout, completed.stdout
     assert "status                 time-limit" in completed.stdout, completed.stdout
+
+
+FLEET_CHILD = textwrap.dedent("""
+    import uavrelay
+    fleet = uavrelay.generate_fleet("fleet", seed=1, K=400, M=2)
+    print("solving", flush=True)
+    try:
+        r = uavrelay.solve_fleet(fleet, "fd")
+        print("finished", r.status, flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        small = uavrelay.generate_fleet("fleet", seed=1, K=4, M=2)
+        print("after", uavrelay.solve_fleet(small, "fd").certified, flush=True)
+""")
+
+
+def test_ctrl_c_stops_a_python_fleet_solve_inside_a_subproblem():
+    # 200 devices a UAV: each UAV's first subproblem takes several seconds. solve_fleet used to
+    # hold the GIL and look at signals only between SCA iterations.
+    rc, out, err, seconds = interrupt_after([sys.executable, "-c", FLEET_CHILD], 1.5, ready_line="solving")
+    assert rc == 0, err
+    lines = out.splitlines()
+    assert lines and lines[0] == "interrupted", out + err
+    assert lines[-1] == "after True", out + err
+    assert seconds < 4, f"{seconds:.1f} s from SIGINT to KeyboardInterrupt"
