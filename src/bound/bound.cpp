@@ -118,14 +118,16 @@ double uplink_mbit_under_interference(const Scenario& s, double power_w, double 
 }
 
 // Downlink power levels for the FD time-sharing rows: interference-to-noise ratios
-// phi P / sigma^2 of 0 and 10^(j/2) (a grid fixed in absolute terms, so that more P_U only
-// adds levels and never moves one), up to P_U (1 + tol).
+// phi P / sigma^2 of 0 and 10^(j/4), every 2.5 dB from -10 dB (a grid fixed in absolute terms,
+// so that more P_U only adds levels and never moves one), up to P_U (1 + tol). Any grid is
+// valid (docs/BOUND.md, (R7)); this one refines the former 5 dB grid, so it is never looser.
+constexpr int kLevelsPerDecade = 4;
 std::vector<double> fd_power_levels(const Scenario& s) {
   std::vector<double> levels{0.0};
   const double top = s.uav_power_w * (1 + kTolerance);
   if (s.rsi <= 0) return {0.0, top};
-  for (int j = -2; j <= 20; ++j) {
-    const double p = std::pow(10.0, j / 2.0) * s.noise_w / s.rsi;
+  for (int j = -kLevelsPerDecade; j <= 10 * kLevelsPerDecade; ++j) {
+    const double p = std::pow(10.0, static_cast<double>(j) / kLevelsPerDecade) * s.noise_w / s.rsi;
     if (p >= top) break;
     levels.push_back(p);
   }
