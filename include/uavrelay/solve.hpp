@@ -79,6 +79,11 @@ struct Settings {
   // feasible point whose true objective is below its expansion point's is re-solved by Ipopt
   // (docs/ALGORITHM.md, "Stalled subproblems"). false = the stop is taken as it is.
   bool rescue_worse_stops = true;
+  // max-served and max-throughput (SCA and BFD1/BHD1): after certification, the resources of
+  // the final trajectory are re-solved as a MILP over the served set and the bits of every
+  // link (docs/ALGORITHM.md, "Polish"); its plan is kept when the evaluator certifies it and it
+  // is better. false = the certified SCA plan as it is.
+  bool polish = true;
 
   // ---- Certification (round, fix the served set, re-solve, drop the weakest) ----
   // A served device must get S_k * (1 + served_margin) bits up and down, so that the

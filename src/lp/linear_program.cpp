@@ -256,9 +256,10 @@ LinearProgram::Outcome LinearProgram::minimize(double time_limit_s, bool integer
     outcome.usable_bound = std::isfinite(outcome.best_bound);
     return outcome;
   }
-  if (model.bestSolution() != nullptr) {
+  if (const double* best = model.bestSolution(); best != nullptr) {
     outcome.has_incumbent = true;
     outcome.incumbent = model.getObjValue();
+    outcome.incumbent_solution.assign(best, best + columns);
   }
   outcome.proven_optimal = model.isProvenOptimal();
   if (model.isProvenInfeasible()) return outcome;  // no information

@@ -38,6 +38,7 @@ class LinearProgram {
     bool has_incumbent = false;
     double incumbent = 0;   // the best feasible objective found (MILP)
     std::vector<double> solution;  // the column values, when proven optimal
+    std::vector<double> incumbent_solution;  // the column values of the incumbent (MILP), when there is one
   };
 
   // Minimizes within `time_limit_s` of wall clock from the call (Ctrl-C ends it too, see

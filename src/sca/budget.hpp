@@ -34,6 +34,11 @@ constexpr double kFloor = 1.0;
 // at K 40 takes well under a second, and this cap keeps one stalled LP from holding a solve
 // without a limit. Kept as it was (answers without a time limit depend on it).
 constexpr double kLinkAssignmentCap_s = 10.0;
+// The polish after certification (polish.hpp): until T', at most kPolishCap_s (s), with or
+// without a time limit; it is skipped when less than kPolishMin_s is left.
+constexpr double kPolish = 1.0;
+constexpr double kPolishCap_s = 20.0;
+constexpr double kPolishMin_s = 0.05;
 // The least time a subproblem backend is handed, however little is left (s).
 constexpr double kLeafMin_s = 0.01;
 }  // namespace time_share

@@ -203,6 +203,8 @@ const std::vector<Record>& settings_records() {
            "max-throughput: whole-slot link assignment (an LP) before each throughput iteration"),
       flag("rescue_worse_stops", &Settings::rescue_worse_stops,
            "max-throughput: Ipopt re-solves a feasible interior-point stop that is below its expansion point"),
+      flag("polish", &Settings::polish,
+           "re-solve the resources of the final trajectory as a MILP; kept when certified and better"),
       // ---- the SCA outer loop ----
       integer("max_iterations", &Settings::max_iterations, at_least(1), "SCA iterations of the main phase, at most"),
       integer("throughput_max_iterations", &Settings::throughput_max_iterations, at_least(1),

@@ -10,6 +10,7 @@
 #include "sca/certify.hpp"
 #include "sca/engine.hpp"
 #include "sca/phases.hpp"
+#include "sca/polish.hpp"
 #include "uavrelay/bound.hpp"
 #include "uavrelay/robust.hpp"
 #include "uavrelay/solve.hpp"
@@ -116,6 +117,26 @@ int required_served(const Scenario& scenario, const Settings& settings, int foun
   return found;
 }
 
+// The polish (polish.hpp) of a certified plan, within what is left of the time limit: `best` is
+// replaced when the polished plan is certified and better. Not for fixed-resources (BFD2/BHD2:
+// its resources are the benchmark), nor once max-served has reached the upper bound.
+void polish_stage(Engine& engine, Certified& best, int min_served, std::ostringstream& notes) {
+  const Settings& settings = engine.settings();
+  if (!settings.polish || !best.ok || settings.method == Method::FixedResources || engine.stop_requested()) return;
+  if (settings.objective == Objective::MaxServed && engine.served_target() >= 0 &&
+      best.evaluation.served >= engine.served_target())
+    return;
+  const Budget& budget = engine.budget();
+  const double left = budget.limited() ? budget.child(time_share::kPolish).time_left() : time_share::kPolishCap_s;
+  const double time_s = std::min(left, time_share::kPolishCap_s);
+  if (time_s < time_share::kPolishMin_s) return;
+  PolishResult polished = polish_resources(engine.scenario(), settings, best.plan, best.evaluation, min_served, time_s);
+  notes << polished.note << "; ";
+  if (!polished.improved) return;
+  best.plan = std::move(polished.plan);
+  best.evaluation = std::move(polished.evaluation);
+}
+
 std::string with_notes(const std::string& message, const std::ostringstream& notes) {
   return message + (notes.str().empty() ? "" : "; " + notes.str());
 }
@@ -133,6 +154,7 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
   PhaseResult phase;
   const bool given = settings.objective == Objective::MaxThroughput && start != nullptr;
   Certified served = given ? given_start(engine, *start, phase) : max_served_stage(engine, notes, phase);
+  if (settings.objective == Objective::MaxServed) polish_stage(engine, served, 0, notes);
   if (!served.ok) {
     result.status = SolveStatus::CertificationFailed;
     result.message = served.message + "; " + notes.str();
@@ -162,6 +184,7 @@ SolveResult solve_to_target(const Scenario& scenario, const Settings& settings, 
       result.min_served = required;
       PhaseResult throughput;
       Certified best = max_throughput_stage(engine, served, required, notes, throughput);
+      polish_stage(engine, best, required, notes);
       result.status = throughput.status;
       result.message = with_notes(throughput.message + "; " + std::to_string(best.evaluation.served) +
                                       " served (at least " + std::to_string(required) + "), total " +
