@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
 #include <sstream>
 #include <vector>
 
@@ -24,6 +26,13 @@ constexpr double kNegligibleMbit = 1e-12;
 // is kept free in the next one.
 constexpr int kRounds = 3;
 constexpr double kRepairFactor = 1.5;
+// Device orders tried per round in the packing (besides the index order), and their seed.
+constexpr int kOrderTrials = 16;
+constexpr std::uint64_t kOrderSeed = 26;
+// The MILP's size limits, those of the bound's MILP: CBC's copies need a few hundred bytes per
+// nonzero, and Clp's first LP runs at about this many nonzeros per second on a shared machine.
+constexpr double kMaxNonzeros = 5e6;
+constexpr double kNonzerosPerSecond = 5e4;
 
 using Clock = std::chrono::steady_clock;
 
@@ -120,6 +129,14 @@ struct LinkBits {
 LinkBits solve_milp(const Scenario& s, const Links& c, bool throughput, int min_served, bool exclusive,
                     double reserve_mbit, double time_limit_s) {
   const int K = c.K, N = c.N;
+  // As the bound's MILP (src/bound/bound.cpp): attempted only if CBC can hold it and Clp's first
+  // LP, which cannot be interrupted, fits the time left. Nonzeros per column, as added below:
+  // u 4 (+1 with a threshold), v 5 (+3 exclusive), per device and slot a few.
+  double nonzeros = 4.0 * N + 6.0 * K;
+  for (int k = 0; k < K; ++k)
+    if (throughput ? c.has_windows[k] : c.servable[k])
+      nonzeros += 5.0 * c.windows[k].uplink_length() + (exclusive ? 8.0 : 5.0) * c.windows[k].downlink_length();
+  if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * time_limit_s) return {};
   lp::LinearProgram lp;
   std::vector<std::vector<int>> u(K, std::vector<int>(N, -1)), v(K, std::vector<int>(N, -1));
   std::vector<int> z(K, -1), w(K, -1);
@@ -292,12 +309,13 @@ Split split_slot(const Scenario& s, Vec2 q, double band, double power_w, double 
 enum class Placement { Pack, InPlace };
 
 // The plan of the MILP's bits. Pack: each device's downlink bits go into consecutive slots from
-// the start of its window (served devices first, by window), so that a slot is split only where
-// one device ends and the next begins. InPlace: the MILP's own slots, a shared slot split in
+// the start of its window (served devices first, by window, then by `tie_break`), so that a
+// slot is split only where one device ends and the next begins. InPlace: the MILP's own slots, a shared slot split in
 // proportion (a2 = p2 / P[n] = the MILP's time share; it loses what splitting costs). A slot
 // left to one device gets the whole P[n]. The uplink shares give exactly the MILP's bits under
 // the interference the downlink really puts in the slot.
-Plan plan_of_bits(const Scenario& s, const Links& c, const LinkBits& bits, const Plan& base, Placement placement) {
+Plan plan_of_bits(const Scenario& s, const Links& c, const LinkBits& bits, const Plan& base, Placement placement,
+                  const std::vector<double>& tie_break) {
   const int K = c.K, N = c.N;
   Plan plan = base;
   for (DevicePlan& d : plan.devices) {
@@ -311,7 +329,9 @@ Plan plan_of_bits(const Scenario& s, const Links& c, const LinkBits& bits, const
     for (int k = 0; k < K; ++k) order.push_back(k);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       if (bits.served[a] != bits.served[b]) return static_cast<bool>(bits.served[a]);
-      return c.windows[a].downlink_first < c.windows[b].downlink_first;
+      if (c.windows[a].downlink_first != c.windows[b].downlink_first)
+        return c.windows[a].downlink_first < c.windows[b].downlink_first;
+      return tie_break[a] < tie_break[b];
     });
     // What is left of each slot: its bandwidth share and its power.
     std::vector<double> band_left(N, 1.0), power_left(c.slot_power_w);
@@ -394,8 +414,9 @@ PolishResult polish_resources(const Scenario& scenario, const Settings& settings
   int rounds = 0;
   double milp_value = 0, milp_bound = kInf;
   // Keeps a candidate plan of `bits` when certified and better; returns its evaluation.
-  const auto try_plan = [&](const LinkBits& bits, Placement placement) {
-    Plan candidate = plan_of_bits(scenario, links, bits, plan, placement);
+  const std::vector<double> index_order(links.K, 0.0);
+  const auto try_plan = [&](const LinkBits& bits, Placement placement, const std::vector<double>& tie_break) {
+    Plan candidate = plan_of_bits(scenario, links, bits, plan, placement, tie_break);
     Evaluation ev = certify_claims(scenario, candidate);
     if (better(throughput, keep_served, ev, result.evaluation)) {
       result.plan = std::move(candidate);
@@ -417,16 +438,31 @@ PolishResult polish_resources(const Scenario& scenario, const Settings& settings
       milp_bound = bits.best_bound;
       result.milp_optimal = bits.optimal;
     }
-    const Evaluation packed = try_plan(bits, Placement::Pack);
-    if (!packed.valid) try_plan(bits, Placement::InPlace);  // the packing broke the cache (FD)
-    double shortfall_mbit = 0;
-    short_of_target = false;
-    for (int k = 0; k < links.K; ++k) {
-      if (!bits.served[k] || packed.devices[k].served) continue;
-      shortfall_mbit += std::max(0.0, links.target_mbit[k] - packed.devices[k].downlink_bits / kBitsPerMbit);
-      short_of_target = true;
+    // The order of devices whose windows start together decides where the splits fall and so
+    // what they cost: the index order, then random orders (a fixed seed), until one packs every
+    // device the MILP serves.
+    std::mt19937_64 order_rng(kOrderSeed);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    double shortfall_mbit = kInf;
+    for (int trial = 0; trial <= kOrderTrials && left_s() > 0; ++trial) {
+      std::vector<double> tie_break = index_order;
+      if (trial > 0)
+        for (double& key : tie_break) key = uniform(order_rng);
+      const Evaluation ev = try_plan(bits, Placement::Pack, tie_break);
+      if (!ev.valid) {  // the packing broke the cache (FD): the MILP's own slots
+        try_plan(bits, Placement::InPlace, index_order);
+        break;
+      }
+      double shortfall = 0;
+      for (int k = 0; k < links.K; ++k)
+        if (bits.served[k] && !ev.devices[k].served)
+          shortfall += std::max(1e-9, links.target_mbit[k] - ev.devices[k].downlink_bits / kBitsPerMbit);
+      shortfall_mbit = std::min(shortfall_mbit, shortfall);
+      if (shortfall == 0) break;
     }
+    short_of_target = shortfall_mbit > 0;
     if (!short_of_target) break;
+    if (!std::isfinite(shortfall_mbit)) break;  // no valid packing to learn from
     reserve_mbit += kRepairFactor * shortfall_mbit;
   }
   // Still short: whole slots (a binary owner per downlink slot), which the rate model carries
@@ -435,20 +471,20 @@ PolishResult polish_resources(const Scenario& scenario, const Settings& settings
     const LinkBits bits = solve_milp(scenario, links, throughput, keep_served, true, 0.0, left_s());
     if (bits.ok) {
       ++rounds;
-      try_plan(bits, Placement::InPlace);
+      try_plan(bits, Placement::InPlace, index_order);
     }
   }
-  note << "polish (" << rounds << " MILP round" << (rounds == 1 ? "" : "s") << ", "
-       << (result.milp_optimal ? "optimal" : "not proven optimal") << ", MILP " << milp_value;
-  if (std::isfinite(milp_bound)) note << " of at most " << milp_bound;
-  note << "): ";
-  if (result.improved)
-    note << (throughput ? "total " + std::to_string(evaluation.total_throughput_bits / 1e6) + " -> " +
+  // Said only when it changed the plan (the message stays as it was otherwise).
+  if (result.improved) {
+    note << "polish (" << rounds << " MILP round" << (rounds == 1 ? "" : "s") << ", "
+         << (result.milp_optimal ? "optimal" : "not proven optimal") << ", MILP " << milp_value;
+    if (std::isfinite(milp_bound)) note << " of at most " << milp_bound;
+    note << "): "
+         << (throughput ? "total " + std::to_string(evaluation.total_throughput_bits / 1e6) + " -> " +
                               std::to_string(result.evaluation.total_throughput_bits / 1e6) + " Mbit"
                         : "served " + std::to_string(evaluation.served) + " -> " +
                               std::to_string(result.evaluation.served));
-  else
-    note << "kept the plan";
+  }
   result.note = note.str();
   return result;
 }

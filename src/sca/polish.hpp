@@ -25,7 +25,7 @@ struct PolishResult {
   // The first MILP was solved to optimality: with downlink slots shared by time, nothing better
   // exists at this trajectory and power profile (the plan may still fall short of it).
   bool milp_optimal = false;
-  std::string note;           // what happened, for the solve's message
+  std::string note;           // what improved, for the solve's message (empty when nothing did)
 };
 
 // Polishes `plan` (certified: `evaluation` valid) for settings.objective: max-served keeps the

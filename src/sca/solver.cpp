@@ -131,8 +131,8 @@ void polish_stage(Engine& engine, Certified& best, int min_served, std::ostrings
   const double time_s = std::min(left, time_share::kPolishCap_s);
   if (time_s < time_share::kPolishMin_s) return;
   PolishResult polished = polish_resources(engine.scenario(), settings, best.plan, best.evaluation, min_served, time_s);
-  notes << polished.note << "; ";
   if (!polished.improved) return;
+  notes << polished.note << "; ";
   best.plan = std::move(polished.plan);
   best.evaluation = std::move(polished.evaluation);
 }
