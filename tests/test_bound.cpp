@@ -330,6 +330,8 @@ TEST(Bound, RateThresholdSharesTheBand) {
 // ---- Monotonicity ----
 
 TEST(Bound, MoreCachePowerOrLongerWindowsNeverLowerTheBound) {
+  // Cache, both powers (P_U also by a factor that moves the top level of (R7) within its 2.5 dB
+  // interval), longer windows, speed, more slots, less self-interference.
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     for (Duplex d : {Duplex::FD, Duplex::HD}) {
       const Scenario base = make_case({"paper-default", seed, 8, 26, 90, seed % 2 == 0, d});
@@ -353,8 +355,14 @@ TEST(Bound, MoreCachePowerOrLongerWindowsNeverLowerTheBound) {
       for (Device& dev : more.devices) dev.start_slot = 1;  // earlier start: a longer uplink window
       expect_not_lower(more, "s_k = 1");
       more = base;
+      more.uav_power_w *= 1.3;  // the top power level of (R7) moves within its interval
+      expect_not_lower(more, "P_U x1.3");
+      more = base;
       more.max_speed_mps *= 1.5;
       expect_not_lower(more, "V x1.5");
+      more = base;
+      more.slots += 10;  // ten more slots at the end: longer downlink windows, larger reach
+      expect_not_lower(more, "N + 10");
       more = base;
       more.rsi /= 10;  // less self-interference (FD's time-sharing rows)
       expect_not_lower(more, "rho_RSI / 10");
