@@ -293,9 +293,9 @@ TEST(DeliveryTarget, UniformMarginYardstickPlansEveryDeviceAlike) {
 
 TEST(DeliveryTarget, TimeLimitCoversTheWholeLoop) {
   // K 40, N 100 takes several seconds per nominal solve here: with a 3 s limit the nominal
-  // solve gets 40 % of it, the certificate a simulation, and no second solve fits. The result is
-  // certified, carries its certificate, says time-limit, and holds the limit within the
-  // project's rule (10 % plus a second).
+  // solve gets 40 % of it and the certificate a simulation. The result is certified, carries
+  // its certificate, says how the loop ended, and holds the limit within the project's rule
+  // (10 % plus a second).
   GeneratorRequest req;
   req.preset = "paper-default";
   req.seed = 1;
@@ -307,7 +307,12 @@ TEST(DeliveryTarget, TimeLimitCoversTheWholeLoop) {
   settings.time_limit_s = 3;
   const SolveResult r = solve(s, settings);
   ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
-  EXPECT_EQ(r.status, SolveStatus::TimeLimit) << r.message;
+  // Either the limit cut the loop (time-limit), or a cut-off solve still proved its plan at the
+  // bound and the loop ended by its own rule within the limit; which one depends on the speed
+  // of the machine (a faster one fits a second solve).
+  const bool ended_by_itself = r.message.find("every device served reaches the aim") != std::string::npos;
+  EXPECT_TRUE(r.status == SolveStatus::TimeLimit || (ended_by_itself && r.status == SolveStatus::Converged))
+      << to_string(r.status) << ": " << r.message;
   EXPECT_TRUE(evaluate(s, r.plan).valid);
   EXPECT_GT(r.plan.delivery_target, 0);
   EXPECT_LE(r.solve_s, 1.1 * settings.time_limit_s + 1.0);
