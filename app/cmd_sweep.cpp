@@ -32,6 +32,7 @@ struct SweepCliOptions {
   std::string shard;
   std::string run_id;
   bool run_given = false;  // --run "" names no run: refused like any unknown id, not "all runs"
+  std::vector<std::string> methods;
   bool retry_failed = false;
   bool dry_run = false;
   double progress_s = 0;
@@ -55,6 +56,7 @@ int run_sweep_command(const SweepCliOptions& c) {
   if (c.run_given && c.run_id.empty())
     throw InputError({{"--run", std::string("no run \"\" (an empty id): give a run_id of results.csv, or leave out --run")}});
   o.run_id = c.run_id;
+  o.methods = c.methods;
   o.retry_failed = c.retry_failed;
   o.dry_run = c.dry_run;
   o.progress_interval_s = c.progress_s;
@@ -146,13 +148,15 @@ void register_sweep(CLI::App& app, int& exit_code) {
   sub->add_option("--limit", opts->limit, "run only the first N runs (of this shard): a smoke test");
   sub->add_option("--shard", opts->shard, "I/N: run only shard I of N (a job array task; join with uavrelay merge)");
   auto* run = sub->add_option("--run", opts->run_id, "RUN_ID: only this run (a results.csv run_id): recheck one row");
+  sub->add_option("--method", opts->methods, "NAME: only the runs of this method of the experiment (repeatable)")
+      ->allow_extra_args(false);
   sub->add_flag("--retry-failed", opts->retry_failed, "redo runs whose worker crashed, was killed for time, or hit an error");
   sub->add_flag("--dry-run", opts->dry_run, "check the experiment and count the runs; run nothing");
   sub->add_option("--progress-every", opts->progress_s, "seconds between progress lines (default: one per finished run)");
   sub->callback([opts, run, &exit_code] {
     opts->run_given = run->count() > 0;
     exit_code = run_guarded([&] { return run_sweep_command(*opts); },
-                            {{"shard", "--shard"}, {"run", "--run"}, {"seeds", "--seeds"}, {"jobs", "--jobs"}, {"dir", "-o"}});
+                            {{"shard", "--shard"}, {"run", "--run"}, {"seeds", "--seeds"}, {"jobs", "--jobs"}, {"dir", "-o"}, {"methods", "--method"}});
   });
 
   // ---- merge ----

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "uavrelay/fleet.hpp"
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
 #include "uavrelay/solve.hpp"
@@ -32,6 +33,7 @@ struct ExperimentCurve {
   // The experiment's methods this curve runs (empty = all of them): a solver variant such as
   // the paper's schedule need not be run for every benchmark scheme.
   std::vector<Method> methods;
+  std::vector<std::string> method_names;  // the same, as the file names them (fleet method names in a fleet experiment)
 };
 
 // Where an experiment parameter (x.param) goes: the generator (preset experiments), the
@@ -75,6 +77,12 @@ struct Experiment {
   std::vector<std::string> x_texts;  // the values as passed to the generator ("5000000")
   std::vector<ExperimentCurve> curves;  // at least one
   std::vector<Method> methods;          // at least one
+  // A fleet experiment (preset "fleet", or "M" set or on the x axis): every run plans a fleet
+  // (docs/EXPERIMENTS.md "Fleet experiments"). Its methods are fleet methods (partitioned,
+  // fixed-trajectory, fixed-resources, sca), named in method_names; `methods` then holds the
+  // single-UAV method each UAV's share is planned with (SCA: the fleet method decides).
+  bool fleet = false;
+  std::vector<std::string> method_names;  // parallel to methods: the names runs and rows use
   std::vector<Duplex> duplexes;         // at least one
   Objective objective = Objective::MaxServed;
   std::vector<std::uint64_t> seeds;     // run seeds (1..N by default)
@@ -106,6 +114,7 @@ struct RunSpec {
   std::string x;          // x value text ("" without an x axis)
   std::string curve;      // curve name
   Method method = Method::SCA;
+  std::string method_name;  // "sca", ...; a fleet method's name ("partitioned") in a fleet experiment
   Duplex duplex = Duplex::FD;
   std::uint64_t seed = 1;
   std::string id;         // "x=500_curve=r0.5_method=sca_duplex=fd_seed=3", sanitized
@@ -113,6 +122,8 @@ struct RunSpec {
 
 // "FD", "BFD1", "BFD2", "HD", "BHD1", "BHD2" (paper names); other methods "<method>-<duplex>".
 std::string method_label(Method method, Duplex duplex);
+// The label of a run's method: method_label for one UAV; "partitioned-fd", "sca-hd" ... for fleets.
+std::string run_method_label(const Experiment& experiment, const RunSpec& run);
 
 // Every run, in the order x, curve, method, duplex, seed (the last varies fastest).
 std::vector<RunSpec> enumerate_runs(const Experiment& experiment);
@@ -131,6 +142,8 @@ Settings run_settings(const Experiment& experiment, const RunSpec& run);
 // the experiment's, the curve's and x's scenario fields applied and validated again. Throws
 // InputError (paths as in the scenario file).
 Scenario run_scenario(const Experiment& experiment, const RunSpec& run);
+// The fleet scenario of one run of a fleet experiment (generate_fleet_scenario). Throws InputError.
+FleetScenario run_fleet_scenario(const Experiment& experiment, const RunSpec& run);
 // The experiment as a sweep folder records it (DIR/experiment.json): the file's text, except
 // that scenario files are named by their copies "scenarios/<n>-<name>" in the folder (the
 // paths as given are kept in "_scenario_files_as_given").
@@ -152,6 +165,9 @@ struct SweepOptions {
   std::optional<std::size_t> limit;  // only the first N runs (of this shard)
   std::string shard;           // "I/N": only shard I of N (runs whose index % N == I - 1); "" = all
   std::string run_id;          // only the run with this id (a row's run_id); "" = all. Not with shard
+  // Only the runs of these methods (names as in the experiment's "methods"); empty = all. It
+  // selects runs like the seeds: a method left out now can be run later into the same DIR.
+  std::vector<std::string> methods;
   bool retry_failed = false;   // redo runs whose status is crashed / killed-timeout / error
   bool dry_run = false;        // check and count, run nothing
   double progress_interval_s = 0;  // 0: a progress line after every run

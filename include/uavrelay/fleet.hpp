@@ -240,5 +240,7 @@ SimulationResult simulate(const FleetScenario& fleet, const FleetPlan& plan, con
 FleetScenario generate_fleet_scenario(const GeneratorRequest& request);
 // True when a request asks for a fleet (preset "fleet" or an "M" key).
 bool is_fleet_request(const GeneratorRequest& request);
+// The keys generate_fleet_scenario adds to generator_keys(), with their meaning.
+std::vector<std::pair<std::string, std::string>> fleet_generator_keys();
 
 }  // namespace uavrelay

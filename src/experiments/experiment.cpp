@@ -176,30 +176,63 @@ void read_x_axis(FieldReader& r, const Json& root, Experiment& e) {
   }
 }
 
-// A list of method names, no duplicates ("methods" or a curve's "methods").
-std::vector<Method> read_method_list(FieldReader& r, const Json& list, const std::string& field) {
-  std::vector<Method> out;
-  if (!r.expect_array(list, field)) return out;
-  if (list.empty()) r.add(field, "must list at least one method (sca, fixed-trajectory, fixed-resources)");
+// The methods of a fleet experiment: the fleet methods of `uavrelay solve` on a fleet file,
+// and "sca", the joint fleet solver (planned with the partitioned method while the joint
+// solver is not available; docs/EXPERIMENTS.md "Fleet experiments").
+const std::vector<std::string>& fleet_method_names() {
+  static const std::vector<std::string> names = {"partitioned", "fixed-trajectory", "fixed-resources", "sca"};
+  return names;
+}
+
+// A list of method names, no duplicates ("methods" or a curve's "methods"): single-UAV methods,
+// or fleet methods when `fleet`. `names` gets the names as given, `methods` the solver method
+// of each (SCA for every fleet method: solve_fleet sets each UAV's own).
+void read_method_list(FieldReader& r, const Json& list, const std::string& field, bool fleet, std::vector<Method>& methods,
+                      std::vector<std::string>& names) {
+  methods.clear();
+  names.clear();
+  if (!r.expect_array(list, field)) return;
+  const std::string choices = fleet ? "partitioned, fixed-trajectory, fixed-resources or sca (a fleet experiment)"
+                                    : "sca, fixed-trajectory or fixed-resources";
+  if (list.empty()) r.add(field, "must list at least one method (" + choices + ")");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = index_path(field, i);
     const auto name = r.string(list[i], path);
     if (!name) continue;
-    try {
-      const Method m = method_from_string(*name);
-      if (std::find(out.begin(), out.end(), m) != out.end())
-        r.add(path, "duplicate method \"" + *name + "\"");
-      else
-        out.push_back(m);
-    } catch (const InputError&) {
-      r.add(path, "must be sca, fixed-trajectory or fixed-resources, got " + Json(*name).dump());
+    Method m = Method::SCA;
+    bool known = true;
+    if (fleet) {
+      const auto& fleet_names = fleet_method_names();
+      known = std::find(fleet_names.begin(), fleet_names.end(), *name) != fleet_names.end();
+    } else {
+      try {
+        m = method_from_string(*name);
+      } catch (const InputError&) {
+        known = false;
+      }
     }
+    if (!known)
+      r.add(path, "must be " + choices + ", got " + Json(*name).dump());
+    else if (std::find(names.begin(), names.end(), *name) != names.end())
+      r.add(path, "duplicate method \"" + *name + "\"");
+    else
+      methods.push_back(m), names.push_back(*name);
   }
-  return out;
+}
+
+// A fleet experiment: the preset "fleet", or the number of UAVs M set or on the x axis.
+bool is_fleet_experiment(const Experiment& e) {
+  if (!e.scenario_files.empty()) return false;
+  if (e.preset == "fleet" || e.x_param == "M" || has_key(e.set, "M")) return true;
+  for (const auto& c : e.curves)
+    if (has_key(c.set, "M")) return true;
+  return false;
 }
 
 // The curves, each with its generator and solver overrides (none: one unnamed curve).
-void read_curves(FieldReader& r, const Json& root, Experiment& e) {
+// A curve's "methods" is read with the experiment's (read_methods): whether they are fleet
+// methods depends on every curve's "set".
+void read_curves(FieldReader& r, const Json& root, Experiment& e, std::vector<std::pair<std::size_t, Json>>& curve_methods) {
   if (const Json* curves = r.member(root, "", "curves", false)) {
     if (r.expect_array(*curves, "curves")) {
       if (curves->empty()) r.add("curves", "must list at least one curve (or leave \"curves\" out)");
@@ -236,8 +269,7 @@ void read_curves(FieldReader& r, const Json& root, Experiment& e) {
           if (has_key(curve.solver_set, own))
             r.add(member_path(member_path(path, "solver_set"), own),
                   "is given by the experiment's \"methods\", \"duplex\" and \"objective\"");
-        if (const Json* methods = r.member(c, path, "methods", false))
-          curve.methods = read_method_list(r, *methods, member_path(path, "methods"));
+        if (const Json* methods = r.member(c, path, "methods", false)) curve_methods.emplace_back(i, *methods);
         e.curves.push_back(std::move(curve));
       }
     }
@@ -247,13 +279,19 @@ void read_curves(FieldReader& r, const Json& root, Experiment& e) {
 }
 
 // The methods, at least one, no duplicates; a curve's methods must be among them.
-void read_methods(FieldReader& r, const Json& root, Experiment& e) {
-  if (const Json* methods = r.member(root, "", "methods", true)) e.methods = read_method_list(r, *methods, "methods");
-  for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
-    for (std::size_t i = 0; i < e.curves[ci].methods.size(); ++i)
-      if (std::find(e.methods.begin(), e.methods.end(), e.curves[ci].methods[i]) == e.methods.end())
-        r.add(index_path(member_path(index_path("curves", ci), "methods"), i),
-              std::string("\"") + to_string(e.curves[ci].methods[i]) + "\" is not one of the experiment's \"methods\"");
+void read_methods(FieldReader& r, const Json& root, Experiment& e,
+                  const std::vector<std::pair<std::size_t, Json>>& curve_methods) {
+  e.fleet = is_fleet_experiment(e);
+  if (const Json* methods = r.member(root, "", "methods", true))
+    read_method_list(r, *methods, "methods", e.fleet, e.methods, e.method_names);
+  for (const auto& [ci, list] : curve_methods) {
+    ExperimentCurve& c = e.curves[ci];
+    const std::string path = member_path(index_path("curves", ci), "methods");
+    read_method_list(r, list, path, e.fleet, c.methods, c.method_names);
+    for (std::size_t i = 0; i < c.method_names.size(); ++i)
+      if (std::find(e.method_names.begin(), e.method_names.end(), c.method_names[i]) == e.method_names.end())
+        r.add(index_path(path, i), "\"" + c.method_names[i] + "\" is not one of the experiment's \"methods\"");
+  }
 }
 
 // The duplex modes, at least one, no duplicates.
@@ -355,7 +393,8 @@ void read_plot(FieldReader& r, const Json& root, Experiment& e) {
   e.plot_json = "{}";
   if (const Json* plot = r.member(root, "", "plot", false)) {
     if (r.expect_object(*plot, "plot")) {
-      check_known_keys(r, *plot, "plot", {"kind", "y", "xlabel", "ylabel", "x_scale", "panels", "ylim", "legend"});
+      check_known_keys(r, *plot, "plot",
+                       {"kind", "y", "xlabel", "ylabel", "x_scale", "panels", "ylim", "legend", "reference_x"});
       auto one_of = [&](const char* key, const std::vector<std::string>& allowed) {
         const Json* v = r.member(*plot, "plot", key, false);
         if (!v) return;
@@ -376,6 +415,12 @@ void read_plot(FieldReader& r, const Json& root, Experiment& e) {
       if (const Json* v = r.member(*plot, "plot", "x_scale", false)) {
         const auto s = r.number(*v, "plot.x_scale");
         if (s && !(*s > 0)) r.add("plot.x_scale", "must be > 0, got " + v->dump());
+      }
+      // Every series' mean at this x drawn across the plot (Fleets: M = 1, one UAV with the whole band).
+      if (const Json* v = r.member(*plot, "plot", "reference_x", false)) {
+        const auto x = r.number(*v, "plot.reference_x");
+        if (x && std::find(e.x_values.begin(), e.x_values.end(), *x) == e.x_values.end())
+          r.add("plot.reference_x", "must be one of x.values, got " + v->dump());
       }
       e.plot_json = plot->dump();
     }
@@ -418,6 +463,8 @@ namespace {
 bool is_generator_key(const std::string& name) {
   for (const auto& [key, meaning] : generator_keys())
     if (key == name) return true;
+  for (const auto& [key, meaning] : fleet_generator_keys())
+    if (key == name) return true;
   return false;
 }
 
@@ -449,6 +496,7 @@ std::string unknown_parameter_message(const std::string& name, bool scenario_fil
   }
   std::string keys;
   for (const auto& [key, meaning] : generator_keys()) keys += (keys.empty() ? "" : ", ") + key;
+  for (const auto& [key, meaning] : fleet_generator_keys()) keys += (keys.empty() ? "" : ", ") + key;
   return "unknown parameter " + Json(name).dump() + ": neither a generator key (" + keys + ") nor a solver setting (" +
          settings + ")";
 }
@@ -640,8 +688,9 @@ Experiment experiment_from_json_text(const std::string& text, const std::string&
   read_header(r, root, e);
   read_scenario_files(r, root, e, source);
   read_x_axis(r, root, e);
-  read_curves(r, root, e);
-  read_methods(r, root, e);
+  std::vector<std::pair<std::size_t, Json>> curve_methods;
+  read_curves(r, root, e, curve_methods);
+  read_methods(r, root, e, curve_methods);
   read_duplexes(r, root, e);
   read_objective(r, root, e);
   read_seeds(r, root, e);
@@ -677,8 +726,9 @@ std::string experiment_canonical_json(const Experiment& e) {
     curves.push_back({{"name", c.name}, {"set", key_values_json(c.set)}, {"solver_set", key_values_json(c.solver_set)}});
   j["curves"] = curves;
   Json methods = Json::array();
-  for (Method m : e.methods) methods.push_back(to_string(m));
+  for (const std::string& m : e.method_names) methods.push_back(m);
   j["methods"] = methods;
+  if (e.fleet) j["fleet"] = true;
   Json duplex = Json::array();
   for (Duplex d : e.duplexes) duplex.push_back(to_string(d));
   j["duplex"] = duplex;

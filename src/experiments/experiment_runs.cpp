@@ -36,22 +36,40 @@ std::string method_label(Method method, Duplex duplex) {
   return std::string(to_string(method)) + "-" + to_string(duplex);
 }
 
-std::string make_run_id(const std::string& x, const std::string& curve, Method method, Duplex duplex,
+std::string run_method_label(const Experiment& e, const RunSpec& run) {
+  if (!e.fleet) return method_label(run.method, run.duplex);
+  return run.method_name + "-" + to_string(run.duplex);
+}
+
+std::string make_run_id(const std::string& x, const std::string& curve, const std::string& method, Duplex duplex,
                         std::uint64_t seed) {
   std::string id;
   if (!x.empty()) id += "x=" + sanitize_id_part(x) + "_";
   if (!curve.empty()) id += "curve=" + sanitize_id_part(curve) + "_";
-  id += std::string("method=") + to_string(method) + "_duplex=" + to_string(duplex) + "_seed=" + std::to_string(seed);
+  id += "method=" + method + "_duplex=" + to_string(duplex) + "_seed=" + std::to_string(seed);
   return id;
 }
+
+std::string make_run_id(const std::string& x, const std::string& curve, Method method, Duplex duplex,
+                        std::uint64_t seed) {
+  return make_run_id(x, curve, std::string(to_string(method)), duplex, seed);
+}
+
+namespace {
+
+// Whether curve `ci` runs the experiment's method `mi` (a curve's "methods", by name).
+bool curve_runs_method(const Experiment& e, std::size_t ci, std::size_t mi) {
+  const auto& only = e.curves[ci].method_names;
+  return only.empty() || std::find(only.begin(), only.end(), e.method_names[mi]) != only.end();
+}
+
+}  // namespace
 
 std::size_t count_runs(const Experiment& e) {
   std::size_t per_seed = 0;
   for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
-    for (Method m : e.methods) {
-      const auto& only = e.curves[ci].methods;
-      if (only.empty() || std::find(only.begin(), only.end(), m) != only.end()) per_seed += e.duplexes.size();
-    }
+    for (std::size_t mi = 0; mi < e.methods.size(); ++mi)
+      if (curve_runs_method(e, ci, mi)) per_seed += e.duplexes.size();
   return per_seed * e.x_texts.size() * e.seeds.size();
 }
 
@@ -69,8 +87,7 @@ std::vector<RunSpec> enumerate_runs(const Experiment& e) {
   for (std::size_t xi = 0; xi < e.x_texts.size(); ++xi)
     for (std::size_t ci = 0; ci < e.curves.size(); ++ci)
       for (std::size_t mi = 0; mi < e.methods.size(); ++mi) {
-        const auto& only = e.curves[ci].methods;
-        if (!only.empty() && std::find(only.begin(), only.end(), e.methods[mi]) == only.end()) continue;
+        if (!curve_runs_method(e, ci, mi)) continue;
         for (std::size_t di = 0; di < e.duplexes.size(); ++di)
           for (std::uint64_t seed : e.seeds) {
             RunSpec run;
@@ -79,9 +96,10 @@ std::vector<RunSpec> enumerate_runs(const Experiment& e) {
             run.x = e.x_texts[xi];
             run.curve = e.curves[ci].name;
             run.method = e.methods[mi];
+            run.method_name = e.method_names[mi];
             run.duplex = e.duplexes[di];
             run.seed = seed;
-            run.id = make_run_id(run.x, run.curve, run.method, run.duplex, seed);
+            run.id = make_run_id(run.x, run.curve, run.method_name, run.duplex, seed);
             runs.push_back(std::move(run));
           }
       }
@@ -156,7 +174,7 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
   for (std::size_t ci = 0; ci < e.curves.size(); ++ci) {
     std::size_t longest = 0;
     for (const std::string& x : e.x_texts.empty() ? std::vector<std::string>{""} : e.x_texts)
-      for (Method m : e.methods)
+      for (const std::string& m : e.method_names)
         for (Duplex d : e.duplexes)
           longest = std::max(longest, make_run_id(x, e.curves[ci].name, m, d, largest_seed).size());
     if (longest > kMaxFileName)
@@ -171,7 +189,10 @@ std::vector<InputProblem> check_experiment(const Experiment& e) {
       RunSpec run;
       run.x_index = xi, run.curve_index = ci, run.x = e.x_texts[xi], run.seed = e.seeds.front();
       try {
-        (void)generate_scenario(run_generator_request(e, run));
+        if (e.fleet)
+          (void)generate_fleet_scenario(run_generator_request(e, run));
+        else
+          (void)generate_scenario(run_generator_request(e, run));
       } catch (const InputError& error) {
         for (const auto& p : error.problems()) {
           std::string where;
@@ -328,6 +349,10 @@ std::string field_of_problem_path(const std::string& path) {
 }
 
 }  // namespace
+
+FleetScenario run_fleet_scenario(const Experiment& e, const RunSpec& run) {
+  return generate_fleet_scenario(run_generator_request(e, run));
+}
 
 Scenario run_scenario(const Experiment& e, const RunSpec& run) {
   if (e.scenario_files.empty()) return generate_scenario(run_generator_request(e, run));

@@ -17,11 +17,16 @@ namespace uavrelay {
 // run_dir/plan.json (certified plans only), evaluate, write run_dir/result.json (last).
 // Solver failures become a row with their status; only unexpected exceptions escape.
 ResultRow execute_run(const Experiment& experiment, const RunSpec& run, const std::string& run_dir);
+// The fleet part of execute_run (experiment.fleet): generates and writes scenario.json, plans,
+// evaluates, writes plan.json, and fills `row` (result.json is execute_run's).
+void execute_fleet_run(const Experiment& experiment, const RunSpec& run, const std::string& run_dir, ResultRow& row);
 
 // Keeps [A-Za-z0-9.+=-], replaces every other character by '-'.
 std::string sanitize_id_part(const std::string& text);
 // The run id of one (x, curve, method, duplex, seed); parts with an empty x or curve are left out.
 std::string make_run_id(const std::string& x, const std::string& curve, Method method, Duplex duplex,
+                        std::uint64_t seed);
+std::string make_run_id(const std::string& x, const std::string& curve, const std::string& method, Duplex duplex,
                         std::uint64_t seed);
 
 // Shard `index` of `count` (1-based): runs whose index % count == index - 1.

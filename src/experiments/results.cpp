@@ -102,7 +102,7 @@ bool parse_bool(const std::string& text, const std::string& what) {
 // Columns added after results were first committed: a table or result.json without them still
 // reads (the value is then unset).
 bool is_optional_column(const std::string& column) {
-  return column == "upper_bound" || column == "throughput_upper_bound_mbit" || column == "guaranteed" ||
+  return column == "M" || column == "upper_bound" || column == "throughput_upper_bound_mbit" || column == "guaranteed" ||
          column == "expected_delivered_devices" || column == "expected_delivered_mbit";
 }
 
@@ -121,6 +121,7 @@ std::vector<std::string> row_fields(const ResultRow& r) {
           r.objective,
           std::to_string(r.seed),
           std::to_string(r.devices),
+          opt_int(r.uavs),
           r.certified ? "true" : "false",
           opt_int(r.served),
           opt_num(r.served_percent()),
@@ -151,6 +152,7 @@ void set_field(ResultRow& r, const std::string& column, const std::string& v, co
   else if (column == "objective") r.objective = v;
   else if (column == "seed") r.seed = static_cast<std::uint64_t>(parse_integer(v, what));
   else if (column == "K") r.devices = static_cast<int>(parse_integer(v, what));
+  else if (column == "M") r.uavs = v.empty() ? std::nullopt : std::optional<int>(static_cast<int>(parse_integer(v, what)));
   else if (column == "certified") r.certified = parse_bool(v, what);
   else if (column == "served") r.served = v.empty() ? std::nullopt : std::optional<int>(static_cast<int>(parse_integer(v, what)));
   else if (column == "served_throughput_mbit") r.served_throughput_mbit = v.empty() ? std::nullopt : std::optional<double>(parse_number(v, what));
@@ -186,7 +188,7 @@ bool ResultRow::is_failure() const {
 
 const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> columns = {
-      "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K",
+      "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K", "M",
       "certified", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit", "min_served",
       "upper_bound", "throughput_upper_bound_mbit", "guaranteed", "expected_delivered_devices",
       "expected_delivered_mbit", "status", "sca_iterations", "subproblem_iterations", "solve_s", "wall_s"};
@@ -258,7 +260,7 @@ std::string result_to_json_text(const ResultRow& r) {
     else if (c == "certified")
       j[c] = r.certified;
     else if (c == "served" || c == "served_percent" || c == "served_throughput_mbit" || c == "total_throughput_mbit" ||
-             c == "upper_bound" || c == "throughput_upper_bound_mbit" || c == "guaranteed" ||
+             c == "M" || c == "upper_bound" || c == "throughput_upper_bound_mbit" || c == "guaranteed" ||
              c == "expected_delivered_devices" || c == "expected_delivered_mbit")
       j[c] = v.empty() ? Json(nullptr) : Json::parse(v);
     else
@@ -323,13 +325,13 @@ void sort_results(const Experiment& e, std::vector<ResultRow>& rows) {
   };
   std::vector<std::string> curves, methods, duplexes;
   for (const auto& c : e.curves) curves.push_back(c.name);
-  for (Method m : e.methods) methods.push_back(to_string(m));
+  for (const std::string& m : e.method_names) methods.push_back(m);
   for (Duplex d : e.duplexes) duplexes.push_back(to_string(d));
   auto key = [&](const ResultRow& r) {
     const std::size_t xi = position(e.x_texts, r.x), ci = position(curves, r.curve),
                       mi = position(methods, r.method), di = position(duplexes, r.duplex);
     const bool known = xi != unknown && ci != unknown && mi != unknown && di != unknown &&
-                       r.run_id == make_run_id(r.x, r.curve, e.methods[mi], e.duplexes[di], r.seed);
+                       r.run_id == make_run_id(r.x, r.curve, e.method_names[mi], e.duplexes[di], r.seed);
     return known ? std::make_tuple(0, xi, ci, mi, di, r.seed, std::string())
                  : std::make_tuple(1, std::size_t{0}, std::size_t{0}, std::size_t{0}, std::size_t{0}, std::uint64_t{0}, r.run_id);
   };

@@ -18,6 +18,7 @@ struct ResultRow {
   std::string figure, run_id, x_param, x, curve, label, method, duplex, objective;
   std::uint64_t seed = 0;
   int devices = 0;                 // K
+  std::optional<int> uavs;         // M, the UAVs of a fleet run; unset for a single-UAV run
   bool certified = false;          // a certified plan exists (plan.json written)
   // The evaluator's numbers for the certified plan; unset without one.
   std::optional<int> served;

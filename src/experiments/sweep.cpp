@@ -46,8 +46,8 @@ ResultRow base_row(const Experiment& e, const RunSpec& run) {
   row.x_param = e.x_param;
   row.x = run.x;
   row.curve = run.curve;
-  row.label = method_label(run.method, run.duplex);
-  row.method = to_string(run.method);
+  row.label = run_method_label(e, run);
+  row.method = run.method_name;
   row.duplex = to_string(run.duplex);
   row.objective = to_string(e.objective);
   row.seed = run.seed;
@@ -131,13 +131,25 @@ ResultRow failed_row(const Experiment& e, const RunSpec& run, const std::string&
   const fs::path scenario = fs::path(run_dir) / "scenario.json";
   if (fs::exists(scenario, ec)) {
     try {
-      row.devices = read_scenario(scenario.string()).num_devices();
+      if (e.fleet) {
+        const FleetScenario fleet = read_fleet_scenario(scenario.string());
+        row.devices = fleet.num_devices();
+        row.uavs = fleet.num_uavs();
+      } else {
+        row.devices = read_scenario(scenario.string()).num_devices();
+      }
     } catch (const std::exception&) {
     }
   }
   if (row.devices == 0) {
     try {
-      row.devices = run_scenario(e, run).num_devices();
+      if (e.fleet) {
+        const FleetScenario fleet = run_fleet_scenario(e, run);
+        row.devices = fleet.num_devices();
+        row.uavs = fleet.num_uavs();
+      } else {
+        row.devices = run_scenario(e, run).num_devices();
+      }
     } catch (const std::exception&) {
     }
   }
@@ -161,6 +173,12 @@ ResultRow execute_run(const Experiment& e, const RunSpec& run, const std::string
   fs::create_directories(dir);
   remove_stale(dir);  // result.json last, plan.json only if certified: never a stale one
   ResultRow row = base_row(e, run);
+  if (e.fleet) {
+    execute_fleet_run(e, run, run_dir, row);
+    row.wall_s = seconds_since(t0);
+    write_file_atomic((dir / "result.json").string(), result_to_json_text(row), /*sync=*/true);
+    return row;
+  }
 
   const Scenario scenario = run_scenario(e, run);
   write_file_atomic((dir / "scenario.json").string(), scenario_to_json_text(scenario));
@@ -557,6 +575,19 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
                                     std::to_string(e.seeds.empty() ? 0 : e.seeds.back()) +
                                     "; a row of a sweep run with --seeds N needs the same --seeds)"}});
     runs = {*it};
+  }
+  if (!o.methods.empty()) {
+    for (std::size_t i = 0; i < o.methods.size(); ++i)
+      if (std::find(e.method_names.begin(), e.method_names.end(), o.methods[i]) == e.method_names.end()) {
+        std::string known;
+        for (const auto& m : e.method_names) known += (known.empty() ? "" : ", ") + m;
+        throw InputError({{"methods", "\"" + o.methods[i] + "\" is not one of the methods of " + o.experiment_path + " (" +
+                                          known + ")"}});
+      }
+    std::vector<RunSpec> kept;
+    for (const auto& run : runs)
+      if (std::find(o.methods.begin(), o.methods.end(), run.method_name) != o.methods.end()) kept.push_back(run);
+    runs = std::move(kept);
   }
   if (o.limit && *o.limit < runs.size()) runs.resize(*o.limit);
 

@@ -22,6 +22,12 @@ bool is_fleet_key(const std::string& key) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> fleet_generator_keys() {
+  return {{"M", "number of UAVs (fleets)"},
+          {"uav_spacing_m", "distance between consecutive UAV starts and ends (m; fleets)"},
+          {"uav_altitude_step_m", "altitude step between consecutive UAVs (m; fleets)"}};
+}
+
 bool is_fleet_request(const GeneratorRequest& request) {
   if (request.preset == "fleet") return true;
   for (const auto& [key, value] : request.overrides)
