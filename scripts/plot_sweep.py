@@ -78,7 +78,7 @@ def load_json(path):
 
 
 # Numeric columns of results.csv (empty = not applicable); seed is always a whole number.
-NUMBER_COLUMNS = ("x", "K", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit",
+NUMBER_COLUMNS = ("x", "K", "M", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit",
                   "min_served", "upper_bound", "throughput_upper_bound_mbit", "guaranteed",
                   "expected_delivered_devices", "expected_delivered_mbit", "sca_iterations",
                   "subproblem_iterations", "ipopt_iterations", "solve_s", "wall_s")
@@ -352,7 +352,11 @@ def plot_lines(experiment, rows, out_png):
         offsets.update(coinciding_offsets(
             [(key, [(x, stats[key][x][0]) for x in sorted(stats[key])]) for key in keys if key[0] == panel],
             (max(all_x) - min(all_x)) if len(set(all_x)) > 1 else 1.0, y_tolerance))
-    limit_labelled = shifted = False
+    limit_labelled = shifted = reference_labelled = False
+    # plot.reference_x: every series' mean at that x drawn across its panel (fleets: M = 1, one
+    # UAV with the whole band), so that what more UAVs add reads off the plot.
+    reference_x = plot.get("reference_x")
+    reference_label = plot.get("reference_label", f"value at x = {reference_x:g} (dotted)" if reference_x is not None else "")
     for pi, panel in enumerate(panels):
         ax = axes[0][pi]
         pkeys = [k for k in keys if k[0] == panel]
@@ -383,6 +387,10 @@ def plot_lines(experiment, rows, out_png):
                         markersize=5, capsize=3, linewidth=1.4,
                         label=series_name(curve, label, curve_labels, len(curves_here), len(labels)))
             shifted = shifted or any(shift.values())
+            if reference_x is not None and float(reference_x) in stats[key]:
+                ax.axhline(stats[key][float(reference_x)][0], color=color, linestyle=":", linewidth=1.0, alpha=0.8,
+                           label=None if reference_labelled else reference_label)
+                reference_labelled = True
             limited = [(x * x_scale + shift.get(x, 0.0), stats[key][x][0]) for x in xs if hits.get(key, {}).get(x)]
             if limited:
                 ax.scatter([p[0] for p in limited], [p[1] for p in limited], s=140, facecolors="none",

@@ -394,7 +394,7 @@ void read_plot(FieldReader& r, const Json& root, Experiment& e) {
   if (const Json* plot = r.member(root, "", "plot", false)) {
     if (r.expect_object(*plot, "plot")) {
       check_known_keys(r, *plot, "plot",
-                       {"kind", "y", "xlabel", "ylabel", "x_scale", "panels", "ylim", "legend", "reference_x"});
+                       {"kind", "y", "xlabel", "ylabel", "x_scale", "panels", "ylim", "legend", "reference_x", "reference_label"});
       auto one_of = [&](const char* key, const std::vector<std::string>& allowed) {
         const Json* v = r.member(*plot, "plot", key, false);
         if (!v) return;
@@ -410,7 +410,7 @@ void read_plot(FieldReader& r, const Json& root, Experiment& e) {
       one_of("y", {"served_percent", "served", "served_throughput_mbit", "total_throughput_mbit", "guaranteed",
                    "expected_delivered_devices", "expected_delivered_mbit"});
       one_of("panels", {"none", "duplex", "method", "curve"});
-      for (const char* key : {"xlabel", "ylabel"})
+      for (const char* key : {"xlabel", "ylabel", "reference_label"})
         if (const Json* v = r.member(*plot, "plot", key, false)) r.string(*v, member_path("plot", key));
       if (const Json* v = r.member(*plot, "plot", "x_scale", false)) {
         const auto s = r.number(*v, "plot.x_scale");
