@@ -55,7 +55,7 @@ fs::path fresh_dir(const std::string& name) {
 
 // A row without its timing columns (the last two): what a rerun must reproduce.
 std::string untimed(const ResultRow& row) {
-  std::string line = result_csv_line(row);
+  std::string line = result_csv_line(row, /*fleet=*/true);
   for (int i = 0; i < 2; ++i) line = line.substr(0, line.rfind(','));
   return line;
 }
@@ -117,12 +117,17 @@ TEST(FleetExperiment, RowsRecordMAndTheFleetColumnRoundTrips) {
   ResultRow row;
   row.figure = "f", row.run_id = "r", row.method = "partitioned", row.duplex = "fd", row.objective = "max-served";
   row.devices = 40, row.uavs = 3, row.status = "converged";
-  const auto back = results_from_csv(results_to_csv({row}));
+  const std::string csv = results_to_csv({row}, /*fleet=*/true);
+  ASSERT_NE(csv.find(",K,M,certified,"), std::string::npos);
+  // A single-UAV table has no M column: its rows are as they were before fleets.
+  EXPECT_EQ(results_csv_header().find(",M,"), std::string::npos);
+  const auto back = results_from_csv(csv);
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].uavs, std::optional<int>(3));
   EXPECT_EQ(result_from_json_text(result_to_json_text(row)).uavs, std::optional<int>(3));
-  row.uavs.reset();  // a single-UAV row leaves it empty
+  row.uavs.reset();  // a single-UAV row has none, and its result.json no M
   EXPECT_FALSE(results_from_csv(results_to_csv({row}))[0].uavs.has_value());
+  EXPECT_EQ(result_to_json_text(row).find("\"M\""), std::string::npos);
 }
 
 TEST(FleetExperiment, ATinySweepPlansCertifiedFleetsAndResumesAndRerunsARowIdentically) {

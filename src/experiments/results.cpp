@@ -101,12 +101,15 @@ bool parse_bool(const std::string& text, const std::string& what) {
 
 // Columns added after results were first committed: a table or result.json without them still
 // reads (the value is then unset).
+// The M column (fleet experiments only) comes right after K.
+constexpr std::size_t kUavsColumn = 11;
+
 bool is_optional_column(const std::string& column) {
   return column == "M" || column == "upper_bound" || column == "throughput_upper_bound_mbit" || column == "guaranteed" ||
          column == "expected_delivered_devices" || column == "expected_delivered_mbit";
 }
 
-// Field access by column name, as text.
+// Field access by column name, as text (the columns of a single-UAV table).
 std::vector<std::string> row_fields(const ResultRow& r) {
   auto opt_int = [](const std::optional<int>& v) { return v ? std::to_string(*v) : std::string(); };
   auto opt_num = [](const std::optional<double>& v) { return v ? number_field(*v) : std::string(); };
@@ -121,7 +124,6 @@ std::vector<std::string> row_fields(const ResultRow& r) {
           r.objective,
           std::to_string(r.seed),
           std::to_string(r.devices),
-          opt_int(r.uavs),
           r.certified ? "true" : "false",
           opt_int(r.served),
           opt_num(r.served_percent()),
@@ -138,6 +140,13 @@ std::vector<std::string> row_fields(const ResultRow& r) {
           std::to_string(r.subproblem_iterations),
           number_field(r.solve_s),
           number_field(r.wall_s)};
+}
+
+// The fields of a row in the columns of result_columns(fleet).
+std::vector<std::string> row_fields_in_columns(const ResultRow& r, bool fleet) {
+  std::vector<std::string> fields = row_fields(r);
+  if (fleet) fields.insert(fields.begin() + kUavsColumn, r.uavs ? std::to_string(*r.uavs) : std::string());
+  return fields;
 }
 
 void set_field(ResultRow& r, const std::string& column, const std::string& v, const std::string& what) {
@@ -186,25 +195,30 @@ bool ResultRow::is_failure() const {
   return status == "crashed" || status == "killed-timeout" || status == "error";
 }
 
-const std::vector<std::string>& result_columns() {
+const std::vector<std::string>& result_columns(bool fleet) {
   static const std::vector<std::string> columns = {
-      "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K", "M",
+      "figure", "run_id", "x_param", "x", "curve", "label", "method", "duplex", "objective", "seed", "K",
       "certified", "served", "served_percent", "served_throughput_mbit", "total_throughput_mbit", "min_served",
       "upper_bound", "throughput_upper_bound_mbit", "guaranteed", "expected_delivered_devices",
       "expected_delivered_mbit", "status", "sca_iterations", "subproblem_iterations", "solve_s", "wall_s"};
-  return columns;
+  static const std::vector<std::string> fleet_columns = [] {
+    std::vector<std::string> with_m = columns;
+    with_m.insert(with_m.begin() + kUavsColumn, "M");
+    return with_m;
+  }();
+  return fleet ? fleet_columns : columns;
 }
 
-std::string results_csv_header() {
+std::string results_csv_header(bool fleet) {
   std::string out;
-  for (const auto& c : result_columns()) out += (out.empty() ? "" : ",") + c;
+  for (const auto& c : result_columns(fleet)) out += (out.empty() ? "" : ",") + c;
   return out;
 }
 
-std::string result_csv_line(const ResultRow& row) {
+std::string result_csv_line(const ResultRow& row, bool fleet) {
   std::string out;
   bool first = true;
-  for (const auto& f : row_fields(row)) {
+  for (const auto& f : row_fields_in_columns(row, fleet)) {
     if (!first) out += ',';
     first = false;
     out += csv_quote(f);
@@ -212,9 +226,9 @@ std::string result_csv_line(const ResultRow& row) {
   return out;
 }
 
-std::string results_to_csv(const std::vector<ResultRow>& rows) {
-  std::string out = results_csv_header() + "\n";
-  for (const auto& r : rows) out += result_csv_line(r) + "\n";
+std::string results_to_csv(const std::vector<ResultRow>& rows, bool fleet) {
+  std::string out = results_csv_header(fleet) + "\n";
+  for (const auto& r : rows) out += result_csv_line(r, fleet) + "\n";
   return out;
 }
 
@@ -230,7 +244,7 @@ std::vector<ResultRow> results_from_csv(const std::string& text, const std::stri
     index.erase("ipopt_iterations");
   }
   std::vector<InputProblem> problems;
-  for (const auto& c : result_columns())
+  for (const auto& c : result_columns(true))
     if (c != "served_percent" && !is_optional_column(c) && !index.count(c)) problems.push_back({source, "CSV: missing column \"" + c + "\""});
   if (!problems.empty()) throw InputError(problems);
   std::vector<ResultRow> rows;
@@ -249,8 +263,10 @@ std::vector<ResultRow> results_from_csv(const std::string& text, const std::stri
 
 std::string result_to_json_text(const ResultRow& r) {
   Json j;
-  const auto fields = row_fields(r);
-  const auto& columns = result_columns();
+  // A fleet run's result.json has M; a single-UAV one is as it was before fleets.
+  const bool fleet = r.uavs.has_value();
+  const auto fields = row_fields_in_columns(r, fleet);
+  const auto& columns = result_columns(fleet);
   for (std::size_t i = 0; i < columns.size(); ++i) {
     const std::string& c = columns[i];
     const std::string& v = fields[i];
@@ -274,7 +290,7 @@ ResultRow result_from_json_text(const std::string& text, const std::string& sour
   const Json j = json_io::parse_json_text(text, source);
   if (!j.is_object()) throw InputError({{source, "a result must be a JSON object"}});
   ResultRow row;
-  for (const auto& c : result_columns()) {
+  for (const auto& c : result_columns(true)) {
     if (c == "served_percent") continue;
     auto it = j.find(c);
     if (it == j.end() && c == "subproblem_iterations") it = j.find("ipopt_iterations");  // its old name
@@ -421,7 +437,7 @@ MergeSummary merge_sweeps(const MergeOptions& options, std::ostream& log) {
 
   write_experiment_record(*experiment, options.output);  // experiment.json and its scenario files' copies
   sort_results(*experiment, rows);
-  write_file_atomic((fs::path(options.output) / "results.csv").string(), results_to_csv(rows));
+  write_file_atomic((fs::path(options.output) / "results.csv").string(), results_to_csv(rows, experiment->fleet));
   summary.rows = rows.size();
   const auto all = enumerate_runs(*experiment);
   summary.expected = all.size();

@@ -46,10 +46,12 @@ struct ResultRow {
   bool is_failure() const;
 };
 
-const std::vector<std::string>& result_columns();
-std::string results_csv_header();
-std::string result_csv_line(const ResultRow& row);   // no newline
-std::string results_to_csv(const std::vector<ResultRow>& rows);
+// The columns of results.csv; a fleet experiment's (`fleet`) have M after K, a single-UAV
+// experiment's table is as it was before fleets.
+const std::vector<std::string>& result_columns(bool fleet = false);
+std::string results_csv_header(bool fleet = false);
+std::string result_csv_line(const ResultRow& row, bool fleet = false);   // no newline
+std::string results_to_csv(const std::vector<ResultRow>& rows, bool fleet = false);
 // Reads a CSV written by results_to_csv (columns by name, any order; extra columns ignored).
 std::vector<ResultRow> results_from_csv(const std::string& text, const std::string& source = "");
 std::string result_to_json_text(const ResultRow& row);

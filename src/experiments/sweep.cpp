@@ -492,7 +492,7 @@ class WorkerPool {
                        seconds_since(w.started));
       write_file_atomic(result.string(), result_to_json_text(row), true);
     }
-    append_ << result_csv_line(row) << "\n";
+    append_ << result_csv_line(row, e_.fleet) << "\n";
     append_.flush();
     ++summary_.ran;
     if (!row.certified) ++summary_.failed;
@@ -629,7 +629,7 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   write_experiment_record(e, o.dir);  // experiment.json and the copies of its scenario files
   // results.csv: rebuilt from the result.json files, so a cut-off append never counts.
   sort_results(e, finished);
-  write_file_atomic(csv.string(), results_to_csv(finished));
+  write_file_atomic(csv.string(), results_to_csv(finished, e.fleet));
   if (todo.empty()) {
     log << tag << ": nothing to do; " << csv.string() << " has " << finished.size() << " runs\n";
     return summary;
@@ -645,7 +645,7 @@ SweepSummary run_sweep(const SweepOptions& o, std::ostream& log) {
   // The final table, in run order, from the result files themselves.
   std::vector<ResultRow> rows = scan_results(o.dir);
   sort_results(e, rows);
-  write_file_atomic(csv.string(), results_to_csv(rows));
+  write_file_atomic(csv.string(), results_to_csv(rows, e.fleet));
   log << tag << ": " << (summary.interrupted ? "interrupted" : "finished") << ": ran " << summary.ran << " ("
       << summary.failed << " without a certified plan) in " << clock_text(elapsed) << "; " << csv.string() << " has "
       << rows.size() << " runs\n";
