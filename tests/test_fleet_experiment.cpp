@@ -130,7 +130,7 @@ TEST(FleetExperiment, RowsRecordMAndTheFleetColumnRoundTrips) {
   EXPECT_EQ(result_to_json_text(row).find("\"M\""), std::string::npos);
 }
 
-TEST(FleetExperiment, ATinySweepPlansCertifiedFleetsAndResumesAndRerunsARowIdentically) {
+TEST(FleetExperiment, ATinySweepPlansCertifiedFleetsResumesMergesAndRerunsARowIdentically) {
   const fs::path dir = fresh_dir("sweep");
   const fs::path exp = dir / "exp.json";
   std::ofstream(exp) << tiny_fleet();
@@ -169,6 +169,23 @@ TEST(FleetExperiment, ATinySweepPlansCertifiedFleetsAndResumesAndRerunsARowIdent
   const auto resumed = sweep_rows(exp, dir / "resumed");
   ASSERT_EQ(resumed.size(), whole.size());
   for (std::size_t i = 0; i < whole.size(); ++i) EXPECT_EQ(untimed(resumed[i]), untimed(whole[i]));
+
+  // Shards 1/2 and 2/2 merged are the whole sweep, M column included.
+  for (const char* shard : {"1/2", "2/2"}) {
+    SweepOptions part;
+    part.shard = shard;
+    sweep_rows(exp, dir / (std::string("shard") + shard[0]), part);
+  }
+  MergeOptions merge;
+  merge.inputs = {(dir / "shard1").string(), (dir / "shard2").string()};
+  merge.output = (dir / "merged").string();
+  std::ostringstream merge_log;
+  EXPECT_EQ(merge_sweeps(merge, merge_log).rows, whole.size());
+  const std::string merged_csv = read_text(dir / "merged" / "results.csv");
+  EXPECT_EQ(merged_csv.substr(0, merged_csv.find('\n')), results_csv_header(/*fleet=*/true));
+  const auto merged = results_from_csv(merged_csv);
+  ASSERT_EQ(merged.size(), whole.size());
+  for (std::size_t i = 0; i < whole.size(); ++i) EXPECT_EQ(untimed(merged[i]), untimed(whole[i]));
 
   // One row rerun by its id into another folder is the same row.
   SweepOptions one;
