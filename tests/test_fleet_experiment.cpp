@@ -113,6 +113,20 @@ TEST(FleetExperiment, MethodNamesFollowTheKindOfExperiment) {
   EXPECT_EQ(problems[0].path, "x.values[1]") << problems[0].to_string();
 }
 
+TEST(FleetExperiment, TheReferenceXMustBeOneOfTheXValues) {
+  std::string text = tiny_fleet();
+  const std::string with_plot = R"("plot": {"reference_x": 1, "reference_label": "one UAV"}, "seeds")";
+  text.replace(text.find("\"seeds\""), 7, with_plot);
+  EXPECT_EQ(problems_of(text), "");
+  std::string bad = text;
+  const std::string one = R"("reference_x": 1)";
+  bad.replace(bad.find(one), one.size(), R"("reference_x": 3)");
+  EXPECT_NE(problems_of(bad).find("plot.reference_x: must be one of x.values, got 3"), std::string::npos) << problems_of(bad);
+  bad = text;
+  bad.replace(bad.find("\"one UAV\""), 9, "7");
+  EXPECT_NE(problems_of(bad).find("plot.reference_label"), std::string::npos) << problems_of(bad);
+}
+
 TEST(FleetExperiment, RowsRecordMAndTheFleetColumnRoundTrips) {
   ResultRow row;
   row.figure = "f", row.run_id = "r", row.method = "partitioned", row.duplex = "fd", row.objective = "max-served";
