@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "experiment_test_support.hpp"
 #include "experiments/internals.hpp"
 #include "model/json_io.hpp"
 #include "uavrelay/evaluate.hpp"
@@ -23,22 +24,8 @@ namespace {
 const std::string kSource = UAVRELAY_SOURCE_DIR;
 const std::string kTiny = kSource + "/tests/fixtures/tiny-experiment.json";
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-// The problems of parsing `text`, as "path: message" lines ("" = it parsed).
-std::string problems_of(const std::string& text) {
-  try {
-    (void)experiment_from_json_text(text, "test.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using uavrelay::testing::problems_of;
+using uavrelay::testing::read_text;
 
 // A valid experiment with one field replaced (or removed, when `value` is empty).
 std::string with_field(const std::string& key, const std::string& value) {

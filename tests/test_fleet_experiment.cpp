@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "experiment_test_support.hpp"
 #include "experiments/internals.hpp"
 #include "model/json_io.hpp"
 #include "uavrelay/experiment.hpp"
@@ -21,21 +22,8 @@ namespace {
 
 const std::string kSource = UAVRELAY_SOURCE_DIR;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-std::string problems_of(const std::string& text) {
-  try {
-    (void)experiment_from_json_text(text, "test.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using uavrelay::testing::problems_of;
+using uavrelay::testing::read_text;
 
 // A 2-point fleet experiment (M = 1, 2) of 4 devices and 16 slots: a run takes milliseconds.
 std::string tiny_fleet(const std::string& methods = R"(["partitioned", "sca"])", const std::string& x = "[1, 2]") {
