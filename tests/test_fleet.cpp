@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -337,6 +338,38 @@ TEST(FleetEvaluator, OneUavFleetGivesTheSingleEvaluatorsNumbers) {
   EXPECT_EQ(e.total_throughput_bits, single.total_throughput_bits);
   EXPECT_EQ(e.violations.size(), single.violations.size());
   EXPECT_EQ(e.uavs[0].cache_bits, single.cache_bits);
+}
+
+TEST(FleetEvaluator, ReportListsFiftyViolationsThenCountsEveryOneByConstraint) {
+  const FleetScenario fleet = two_hovering_uavs();
+  FleetPlan plan = empty_fleet_plan(fleet, Duplex::FD);
+  // Every entry of the three devices, all on u1, negative: 3 devices x 6 slots x 4 entries =
+  // 72 range violations, more than the 50 a report lists.
+  std::fill(plan.association.begin(), plan.association.end(), 0);
+  for (DevicePlan& d : plan.devices)
+    for (auto* v : {&d.uplink_bandwidth, &d.uplink_power_w, &d.downlink_bandwidth, &d.downlink_power_w})
+      for (double& x : *v) x = -0.5;
+  const FleetEvaluation e = evaluate(fleet, plan);
+  ASSERT_GT(e.violations.size(), 50u);
+  const std::string report = fleet_evaluation_report(fleet, e);
+  const std::string more = "  ... and " + std::to_string(e.violations.size() - 50) + " more; by constraint:";
+  const std::size_t at = report.find(more);
+  ASSERT_NE(at, std::string::npos) << report;
+  // Exactly 50 listed lines between the header and the count.
+  const std::size_t header = report.find("\nviolations (" + std::to_string(e.violations.size()) + "):\n");
+  ASSERT_NE(header, std::string::npos) << report;
+  const std::string listed = report.substr(header, at - header);
+  EXPECT_EQ(std::count(listed.begin(), listed.end(), '\n'), 2 + 50) << listed;
+  // The counts "name n;" after it add up to every violation.
+  std::istringstream counts(report.substr(at + more.size()));
+  std::size_t total = 0;
+  std::string name, count;
+  while (counts >> name >> count && count.back() == ';') total += std::stoul(count);
+  EXPECT_EQ(total, e.violations.size()) << report.substr(at);
+  // The JSON list has every violation, each as its report line.
+  const auto json = nlohmann::json::parse(fleet_evaluation_to_json_text(e));
+  ASSERT_EQ(json["violations"].size(), e.violations.size());
+  EXPECT_EQ(json["violations"][0].get<std::string>(), e.violations[0].constraint + ": " + e.violations[0].message);
 }
 
 }  // namespace

@@ -7,13 +7,13 @@
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "evaluate/device_bits.hpp"
 #include "evaluate/tolerance.hpp"
+#include "evaluate/violation_list.hpp"
 #include "uavrelay/channel.hpp"
 #include "uavrelay/evaluate.hpp"
 
@@ -27,8 +27,6 @@ constexpr double kBitsPerMbit = 1e6;
 constexpr double kBandwidthScale = 1.0;
 constexpr double kMinDistanceScaleM = 1.0;
 using evaluator_tolerance::kMinBitsScale;
-// How many violations the text report lists before it only counts the rest.
-constexpr std::size_t kReportedViolations = 50;
 
 std::string format(const char* pattern, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* pattern, ...) {
@@ -271,8 +269,6 @@ void check_claim(const Device& device, const DeviceEvaluation& result, Violation
   }
 }
 
-std::string violation_line(const Violation& violation) { return violation.constraint + ": " + violation.message; }
-
 }  // namespace
 
 Evaluation evaluate(const Scenario& scenario, const Plan& plan, const EvaluationOptions& options) {
@@ -351,18 +347,7 @@ std::string evaluation_report(const Scenario& scenario, const Evaluation& evalua
                   mbit(device.delivered_bits));
   }
 
-  if (!evaluation.violations.empty()) {
-    out << "\nviolations (" << evaluation.violations.size() << "):\n";
-    const std::size_t listed = std::min(evaluation.violations.size(), kReportedViolations);
-    for (std::size_t i = 0; i < listed; ++i) out << "  " << violation_line(evaluation.violations[i]) << "\n";
-    if (evaluation.violations.size() > listed) {
-      std::map<std::string, std::size_t> by_constraint;
-      for (const auto& violation : evaluation.violations) ++by_constraint[violation.constraint];
-      out << "  ... and " << evaluation.violations.size() - listed << " more; by constraint:";
-      for (const auto& [constraint, count] : by_constraint) out << " " << constraint << " " << count << ";";
-      out << "\n";
-    }
-  }
+  evaluate_internal::write_violation_list(out, evaluation.violations);
   return out.str();
 }
 
@@ -394,7 +379,7 @@ std::string evaluation_to_json_text(const Evaluation& evaluation) {
   json lines = json::array();
   json details = json::array();
   for (const auto& violation : evaluation.violations) {
-    lines.push_back(violation_line(violation));
+    lines.push_back(evaluate_internal::violation_line(violation));
     details.push_back({{"constraint", violation.constraint},
                        {"slot", violation.slot},
                        {"device", violation.device},

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evaluate/violation_list.hpp"
 #include "uavrelay/fleet.hpp"
 
 namespace uavrelay {
@@ -160,13 +161,7 @@ std::string fleet_evaluation_report(const FleetScenario& fleet, const FleetEvalu
                   fleet.uavs[m].cache_bits / 1e6);
     out << line;
   }
-  if (!e.violations.empty()) {
-    constexpr std::size_t kListed = 50;
-    out << "\nviolations (" << e.violations.size() << "):\n";
-    for (std::size_t i = 0; i < std::min(kListed, e.violations.size()); ++i)
-      out << "  " << e.violations[i].constraint << ": " << e.violations[i].message << "\n";
-    if (e.violations.size() > kListed) out << "  ... and " << e.violations.size() - kListed << " more\n";
-  }
+  evaluate_internal::write_violation_list(out, e.violations);
   return out.str();
 }
 
@@ -204,7 +199,7 @@ std::string fleet_evaluation_to_json_text(const FleetEvaluation& e) {
   root["devices"] = std::move(devices);
   json lines = json::array(), details = json::array();
   for (const FleetViolation& v : e.violations) {
-    lines.push_back(v.constraint + ": " + v.message);
+    lines.push_back(evaluate_internal::violation_line(v));
     details.push_back({{"constraint", v.constraint},
                        {"slot", v.slot},
                        {"uav", v.uav},
