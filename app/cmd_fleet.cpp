@@ -124,6 +124,7 @@ int run_fleet_bound(const std::string& scenario_path, const std::string& duplex_
     j["throughput_upper_bound_mbit"] = r.throughput_upper_bound_mbit;
     j["method"] = r.method;
     j["milp_optimal"] = r.milp_optimal;
+    if (r.coupled_upper_bound >= 0) j["coupled_upper_bound"] = r.coupled_upper_bound;
     j["devices"] = fleet.num_devices();
     j["uavs"] = nlohmann::ordered_json::array();
     for (std::size_t m = 0; m < r.per_uav.size(); ++m)
@@ -140,7 +141,8 @@ int run_fleet_bound(const std::string& scenario_path, const std::string& duplex_
   std::printf("%-28s %d / %d\n", "upper_bound", r.upper_bound, fleet.num_devices());
   std::printf("%-28s %.3f\n", "throughput_upper_bound_mbit", r.throughput_upper_bound_mbit);
   std::printf("%-28s %s%s\n", "method", r.method.c_str(),
-              r.milp_optimal ? " (every UAV's relaxation solved to optimality)" : "");
+              r.milp_optimal ? " (solved to optimality)" : "");
+  if (r.coupled_upper_bound >= 0) std::printf("%-28s %d\n", "coupled MILP", r.coupled_upper_bound);
   for (std::size_t m = 0; m < r.per_uav.size(); ++m)
     std::printf("%-28s %d (%s)\n", ("uav " + fleet.uavs[m].id + " alone").c_str(), r.per_uav[m].upper_bound,
                 r.per_uav[m].method.c_str());

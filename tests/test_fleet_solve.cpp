@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "evaluate_fixtures.hpp"
 #include "test_support.hpp"
 #include "uavrelay/fleet.hpp"
 
@@ -135,6 +136,42 @@ TEST(FleetSolve, PartitionedPlansAreCertifiedAndNeverAboveTheBound) {
       EXPECT_LE(again.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit) << "seed " << seed;
       EXPECT_GE(r.gap, 0);
     }
+  }
+}
+
+// The coupled fleet bound, worked by hand. Two UAVs hover 20 m apart (start = end, V 10 m/s, 6
+// slots: neither ever gets more than 30 m from its start), each with the whole 1 MHz of the
+// unit-rate channel. Device a, 10 m from both, needs 2 Mbit over uplink slots 1-3 where a UAV
+// above it carries about 2 Mbit a slot: either UAV alone can serve it (b_1 = b_2 = 1). Devices
+// b and c are 50 km away: their SNR is 3 (100 m / 50 km)^2 = 1.2e-5, about 17 bit/s, so no UAV
+// can collect their 2 Mbit. The sum of the UAVs is 2 < K = 3; the coupled MILP counts device a
+// once, since it is associated with one UAV at most: 1, which a plan reaches.
+TEST(FleetBound, CoupledBoundCountsADeviceOnceWhereTheSumCountsItForEveryUav) {
+  Scenario s = testing::unit_rate_scenario(6);
+  s.devices = {make_device("a", {10, 0}, 2.0, 1, 4, testing::kUnitDevicePowerDbm),
+               make_device("b", {50000, 0}, 2.0, 1, 4, testing::kUnitDevicePowerDbm),
+               make_device("c", {0, 50000}, 2.0, 1, 4, testing::kUnitDevicePowerDbm)};
+  FleetScenario fleet = fleet_from_scenario(s);
+  fleet.single_form = false;
+  FleetUav second = fleet.uavs[0];
+  second.id = "u2";
+  second.start_m = second.end_m = {20, 0};
+  fleet.uavs.push_back(second);
+  for (Duplex duplex : {Duplex::FD, Duplex::HD}) {
+    const FleetBoundResult b = fleet_bound(fleet, duplex);
+    ASSERT_EQ(b.per_uav.size(), 2u);
+    EXPECT_EQ(b.per_uav[0].upper_bound, 1) << to_string(duplex);
+    EXPECT_EQ(b.per_uav[1].upper_bound, 1) << to_string(duplex);
+    EXPECT_EQ(b.coupled_upper_bound, 1) << to_string(duplex);
+    EXPECT_EQ(b.upper_bound, 1) << to_string(duplex);
+    EXPECT_EQ(b.method, "coupled-milp") << to_string(duplex);
+    EXPECT_TRUE(b.milp_optimal);
+    // A plan reaches it, so the bound is exact here, and the solve says optimal.
+    const FleetSolveResult r = solve_fleet(fleet, FleetMethod::Partitioned, quick_settings(duplex));
+    ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+    EXPECT_EQ(r.evaluation.served, 1) << to_string(duplex);
+    EXPECT_EQ(r.upper_bound, 1);
+    EXPECT_EQ(r.status, SolveStatus::Optimal) << r.message;
   }
 }
 

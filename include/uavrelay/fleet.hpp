@@ -170,12 +170,18 @@ struct FleetBoundResult {
   int upper_bound = 0;                    // no valid fleet plan serves more
   double throughput_upper_bound_mbit = 0; // no valid fleet plan delivers more
   std::vector<BoundResult> per_uav;       // UAV m alone over every device
-  bool milp_optimal = false;              // every per-UAV MILP solved to optimality
-  std::string method;                     // "sum-of-uavs" or "device-count"
+  // The coupled MILP (M > 1): every UAV's relaxation over all devices, each device served by
+  // one UAV at most; -1 when it did not fit the time or memory.
+  int coupled_upper_bound = -1;
+  // The MILP that gave upper_bound was solved to optimality (every per-UAV one, or the coupled one).
+  bool milp_optimal = false;
+  // "coupled-milp", "coupled-milp-time-limit" (CBC's best bound), "sum-of-uavs" or "device-count"
+  std::string method;
   double seconds = 0;
 };
-// min(K, sum_m bound of UAV m alone over all devices), the throughput likewise; each per-UAV
-// bound gets time_limit_s / M.
+// The least of K, sum_m (bound of UAV m alone over all devices) and, with M > 1, the coupled
+// MILP; the throughput min(sum_k S_k, sum_m of the per-UAV throughput bounds). With M > 1
+// each per-UAV bound gets time_limit_s / (2 M) and the coupled MILP what is left.
 FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const BoundSettings& settings = {});
 
 // ---- Planning ----

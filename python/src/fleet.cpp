@@ -244,6 +244,7 @@ void bind_fleet(py::module_& m) {
     d["throughput_upper_bound_mbit"] = r.throughput_upper_bound_mbit;
     d["method"] = r.method;
     d["milp_optimal"] = r.milp_optimal;
+    d["coupled_upper_bound"] = r.coupled_upper_bound;
     py::list per_uav;
     for (const BoundResult& b : r.per_uav) per_uav.append(b.upper_bound);
     d["per_uav"] = per_uav;

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <vector>
 
+#include "bound/coupled_bound.hpp"
 #include "bound/reach.hpp"
 #include "evaluate/tolerance.hpp"
 #include <functional>
@@ -437,9 +438,36 @@ BoundResult trivial_bound(const Scenario& s, Duplex duplex) {
 
 // max-served: the MILP (ingredients 1-6), or the knapsack when it cannot be built or solved in
 // time. Fills upper_bound, method, milp_optimal.
+// The MILP (R) of docs/BOUND.md over the servable devices: ingredients 1-5 and the served
+// indicators z_k (binary, objective -z_k), each served device with its whole S_k up and down.
+BitsModel served_model(const Capacities& c, bool threshold, const Deadline& deadline) {
+  const int K = c.num_devices;
+  BitsModel m = bits_model(c, c.servable, deadline);
+  m.served.assign(K, -1);
+  for (int k = 0; k < K; ++k) {
+    if (!c.servable[k]) continue;
+    check(deadline);
+    m.served[k] = m.lp.add_column(0, 1, -1.0, true);  // minimize -sum z_k
+    // A served device gets its whole S_k up and down (MODEL.md "served").
+    std::vector<std::pair<int, double>> up_row{{m.served[k], -c.needed_mbit[k]}};
+    std::vector<std::pair<int, double>> down_row{{m.served[k], -c.needed_mbit[k]}};
+    std::vector<std::pair<int, double>> cap_row{{m.served[k], -c.data_mbit[k]}};
+    for (int i = 0; i < c.num_slots; ++i) {
+      if (m.up[k][i] >= 0) { up_row.push_back({m.up[k][i], 1.0}); cap_row.push_back({m.up[k][i], 1.0}); }
+      if (m.down[k][i] >= 0) down_row.push_back({m.down[k][i], 1.0});
+    }
+    m.lp.add_row(up_row, 0, kInf);
+    m.lp.add_row(down_row, 0, kInf);
+    // Only a served device's bits are modelled: the others' only fill the cache and bands.
+    m.lp.add_row(cap_row, -kInf, 0);
+  }
+  add_uplink_shares(m, c, c.servable, threshold, c.worst_ratio_servable, deadline);
+  check(deadline);
+  return m;
+}
+
 void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, const Deadline& deadline,
                   BoundResult& result) {
-  const int K = c.num_devices;
   const int knapsack = knapsack_bound(c, duplex);
   result.upper_bound = knapsack;
   result.method = "knapsack";
@@ -453,27 +481,7 @@ void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, 
   const double nonzeros = estimated_nonzeros(c, c.servable, true, threshold);
   if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return;
   try {
-    BitsModel m = bits_model(c, c.servable, deadline);
-    m.served.assign(K, -1);
-    for (int k = 0; k < K; ++k) {
-      if (!c.servable[k]) continue;
-      check(deadline);
-      m.served[k] = m.lp.add_column(0, 1, -1.0, true);  // minimize -sum z_k
-      // A served device gets its whole S_k up and down (MODEL.md "served").
-      std::vector<std::pair<int, double>> up_row{{m.served[k], -c.needed_mbit[k]}};
-      std::vector<std::pair<int, double>> down_row{{m.served[k], -c.needed_mbit[k]}};
-      std::vector<std::pair<int, double>> cap_row{{m.served[k], -c.data_mbit[k]}};
-      for (int i = 0; i < c.num_slots; ++i) {
-        if (m.up[k][i] >= 0) { up_row.push_back({m.up[k][i], 1.0}); cap_row.push_back({m.up[k][i], 1.0}); }
-        if (m.down[k][i] >= 0) down_row.push_back({m.down[k][i], 1.0});
-      }
-      m.lp.add_row(up_row, 0, kInf);
-      m.lp.add_row(down_row, 0, kInf);
-      // Only a served device's bits are modelled: the others' only fill the cache and bands.
-      m.lp.add_row(cap_row, -kInf, 0);
-    }
-    add_uplink_shares(m, c, c.servable, threshold, c.worst_ratio_servable, deadline);
-    check(deadline);
+    const BitsModel m = served_model(c, threshold, deadline);
     const auto outcome = m.lp.minimize(deadline.left_s(), /*integer_objective=*/true);
     if (!outcome.usable_bound) return;
     // The served count is a whole number: the floor of CBC's best bound (a little loosened
@@ -549,5 +557,57 @@ BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& 
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return result;
 }
+
+namespace bound_internal {
+
+CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex duplex, double time_limit_s) {
+  const auto started = Clock::now();
+  const lp::InterruptScope interrupt_scope;
+  const Deadline deadline(started, time_limit_s);
+  CoupledBound result;
+  const int K = per_uav.empty() ? 0 : per_uav.front().num_devices();
+  try {
+    LinearProgram coupled;
+    // The served indicators z_k^m of device k, one per UAV whose relaxation can serve it.
+    std::vector<std::vector<std::pair<int, double>>> indicators(K);
+    double nonzeros = 0;
+    for (const Scenario& s : per_uav) {
+      Capacities c = capacities(s, duplex, deadline);
+      add_fd_levels(c, s, deadline);
+      // Nothing fits this UAV's knapsack: it serves no device, so it adds no indicator.
+      if (knapsack_bound(c, duplex) == 0) continue;
+      const bool threshold = s.rate_threshold_bps > 0;
+      nonzeros += estimated_nonzeros(c, c.servable, true, threshold);
+      if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return result;
+      const BitsModel m = served_model(c, threshold, deadline);
+      const int offset = coupled.append(m.lp);
+      for (int k = 0; k < K; ++k)
+        if (m.served[k] >= 0) indicators[k].push_back({offset + m.served[k], 1.0});
+    }
+    // (RF) of docs/BOUND.md: a device is associated with one UAV at most.
+    for (int k = 0; k < K; ++k)
+      if (indicators[k].size() > 1) coupled.add_row(indicators[k], -kInf, 1);
+    check(deadline);
+    if (coupled.num_columns() == 0) {
+      result.upper_bound = 0;
+      result.milp_optimal = true;
+      return result;
+    }
+    const auto outcome = coupled.minimize(deadline.left_s(), /*integer_objective=*/true);
+    if (outcome.usable_bound) {
+      // As the single bound: the floor of CBC's best bound, loosened for its tolerances.
+      const double milp = std::floor(-outcome.best_bound + 1e-6);
+      result.upper_bound = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, K);
+      result.milp_optimal =
+          outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(result.upper_bound);
+    }
+  } catch (const OutOfTime&) {
+    // No coupled bound: the caller's sum of the UAVs stands.
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace bound_internal
 
 }  // namespace uavrelay

@@ -102,7 +102,7 @@ FleetSolveResult solve_fleet_joint(const FleetScenario& fleet, const Settings& s
   }
   Settings start_settings = settings;
   if (num_uavs > 1) start_settings.min_served = -1;  // one UAV: solve() itself takes it
-  if (budget.limited()) start_settings.time_limit_s = kStartShare * settings.time_limit_s;
+  if (budget.limited() && num_uavs > 1) start_settings.time_limit_s = kStartShare * settings.time_limit_s;
   FleetSolveResult result = solve_fleet(fleet, FleetMethod::Partitioned, start_settings, progress, stop);
   if (!has_certified_plan(result.status) || num_uavs == 1) {
     // One UAV already had every device: its plan is solve()'s (nothing to coordinate).

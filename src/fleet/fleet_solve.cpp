@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bound/coupled_bound.hpp"
 #include "fleet/fleet_joint.hpp"
 #include "uavrelay/fleet.hpp"
 
@@ -179,13 +180,16 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
   const auto start = Clock::now();
   FleetBoundResult result;
   const int num_uavs = fleet.num_uavs();
+  // With M > 1 the per-UAV bounds get half the time and the coupled MILP the rest.
   BoundSettings each = settings;
-  each.time_limit_s = settings.time_limit_s / num_uavs;
+  each.time_limit_s = settings.time_limit_s / (num_uavs > 1 ? 2 * num_uavs : 1);
   long long served_sum = 0;
   double throughput_sum = 0;
   result.milp_optimal = true;
+  std::vector<Scenario> alone;
   for (int m = 0; m < num_uavs; ++m) {
-    result.per_uav.push_back(bound(uav_subscenario(fleet, m, all_devices(fleet)), duplex, each));
+    alone.push_back(uav_subscenario(fleet, m, all_devices(fleet)));
+    result.per_uav.push_back(bound(alone.back(), duplex, each));
     served_sum += result.per_uav.back().upper_bound;
     throughput_sum += result.per_uav.back().throughput_upper_bound_mbit;
     result.milp_optimal = result.milp_optimal && result.per_uav.back().milp_optimal;
@@ -196,6 +200,16 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
   const int num_devices = fleet.num_devices();
   result.upper_bound = static_cast<int>(std::min<long long>(num_devices, served_sum));
   result.method = served_sum > num_devices ? "device-count" : "sum-of-uavs";
+  if (num_uavs > 1) {
+    const double left_s = settings.time_limit_s - seconds_since(start);
+    const bound_internal::CoupledBound coupled = bound_internal::coupled_served_bound(alone, duplex, left_s);
+    result.coupled_upper_bound = coupled.upper_bound;
+    if (coupled.upper_bound >= 0 && coupled.upper_bound < result.upper_bound) {
+      result.upper_bound = coupled.upper_bound;
+      result.method = coupled.milp_optimal ? "coupled-milp" : "coupled-milp-time-limit";
+      result.milp_optimal = coupled.milp_optimal;
+    }
+  }
   double total_data_mbit = 0;
   for (const Device& d : fleet.common.devices) total_data_mbit += d.data_bits / 1e6;
   total_data_mbit = std::nextafter(total_data_mbit, HUGE_VAL);

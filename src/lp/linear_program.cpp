@@ -182,6 +182,19 @@ void LinearProgram::add_row(const std::vector<std::pair<int, double>>& terms, do
   row_upper_.push_back(upper);
 }
 
+int LinearProgram::append(const LinearProgram& other) {
+  const int column_offset = num_columns();
+  const int row_offset = static_cast<int>(row_lower_.size());
+  lower_.insert(lower_.end(), other.lower_.begin(), other.lower_.end());
+  upper_.insert(upper_.end(), other.upper_.begin(), other.upper_.end());
+  objective_.insert(objective_.end(), other.objective_.begin(), other.objective_.end());
+  integer_.insert(integer_.end(), other.integer_.begin(), other.integer_.end());
+  for (const Entry& e : other.entries_) entries_.push_back({e.column + column_offset, e.row + row_offset, e.coefficient});
+  row_lower_.insert(row_lower_.end(), other.row_lower_.begin(), other.row_lower_.end());
+  row_upper_.insert(row_upper_.end(), other.row_upper_.begin(), other.row_upper_.end());
+  return column_offset;
+}
+
 LinearProgram::Outcome LinearProgram::minimize(double time_limit_s, bool integer_objective) const {
   static std::mutex cbc_mutex;
   std::lock_guard<std::mutex> lock(cbc_mutex);

@@ -36,6 +36,9 @@ class LinearProgram {
   // lower <= sum coefficient * column <= upper; a row without terms is not added.
   void add_row(const std::vector<std::pair<int, double>>& terms, double lower, double upper);
   int num_columns() const { return static_cast<int>(lower_.size()); }
+  // Adds every column and row of `other` (a block of a larger program, e.g. one UAV's part of a
+  // fleet's relaxation); returns the index here of its column 0.
+  int append(const LinearProgram& other);
 
   struct Outcome {
     bool proven_optimal = false;

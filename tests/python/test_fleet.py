@@ -113,9 +113,13 @@ def test_bad_input_names_the_field(fleet):
         uavrelay.fleet_scenario_from_json(json.dumps(text))
 
 
-def test_fleet_bound_sums_the_uavs(fleet):
+def test_fleet_bound_is_the_least_of_its_bounds(fleet):
     bound = uavrelay.fleet_bound(fleet, "fd")
-    assert bound["upper_bound"] == min(8, sum(bound["per_uav"]))
+    least = min(8, sum(bound["per_uav"]))
+    if bound["coupled_upper_bound"] >= 0:
+        assert bound["coupled_upper_bound"] <= 8
+        least = min(least, bound["coupled_upper_bound"])
+    assert bound["upper_bound"] == least
 
 
 def test_simulate_fleet_counts_every_uav(fleet, solved):
