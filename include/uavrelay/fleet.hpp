@@ -181,7 +181,9 @@ struct FleetBoundResult {
 };
 // The least of K, sum_m (bound of UAV m alone over all devices) and, with M > 1, the coupled
 // MILP; the throughput min(sum_k S_k, sum_m of the per-UAV throughput bounds). With M > 1
-// each per-UAV bound gets time_limit_s / (2 M) and the coupled MILP what is left.
+// each per-UAV bound gets time_limit_s / (2 M) and the coupled MILP what is left. (A fleet
+// solve runs the per-UAV bounds before planning and the coupled MILP after it, in what is
+// left of the bound's share and of the time limit.)
 FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const BoundSettings& settings = {});
 
 // ---- Planning ----

@@ -175,21 +175,21 @@ std::vector<int> partition_devices(const FleetScenario& fleet) {
   return assign_with_caps(device_cost, caps);
 }
 
-FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const BoundSettings& settings) {
-  require_valid(fleet);
+namespace {
+
+// min(K, sum_m b_m) with each per-UAV bound given settings.time_limit_s / M (docs/BOUND.md
+// "Fleets"); the throughput likewise.
+FleetBoundResult sum_of_uav_bounds(const FleetScenario& fleet, Duplex duplex, const BoundSettings& settings) {
   const auto start = Clock::now();
   FleetBoundResult result;
   const int num_uavs = fleet.num_uavs();
-  // With M > 1 the per-UAV bounds get half the time and the coupled MILP the rest.
   BoundSettings each = settings;
-  each.time_limit_s = settings.time_limit_s / (num_uavs > 1 ? 2 * num_uavs : 1);
+  each.time_limit_s = settings.time_limit_s / num_uavs;
   long long served_sum = 0;
   double throughput_sum = 0;
   result.milp_optimal = true;
-  std::vector<Scenario> alone;
   for (int m = 0; m < num_uavs; ++m) {
-    alone.push_back(uav_subscenario(fleet, m, all_devices(fleet)));
-    result.per_uav.push_back(bound(alone.back(), duplex, each));
+    result.per_uav.push_back(bound(uav_subscenario(fleet, m, all_devices(fleet)), duplex, each));
     served_sum += result.per_uav.back().upper_bound;
     throughput_sum += result.per_uav.back().throughput_upper_bound_mbit;
     result.milp_optimal = result.milp_optimal && result.per_uav.back().milp_optimal;
@@ -200,16 +200,6 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
   const int num_devices = fleet.num_devices();
   result.upper_bound = static_cast<int>(std::min<long long>(num_devices, served_sum));
   result.method = served_sum > num_devices ? "device-count" : "sum-of-uavs";
-  if (num_uavs > 1) {
-    const double left_s = settings.time_limit_s - seconds_since(start);
-    const bound_internal::CoupledBound coupled = bound_internal::coupled_served_bound(alone, duplex, left_s);
-    result.coupled_upper_bound = coupled.upper_bound;
-    if (coupled.upper_bound >= 0 && coupled.upper_bound < result.upper_bound) {
-      result.upper_bound = coupled.upper_bound;
-      result.method = coupled.milp_optimal ? "coupled-milp" : "coupled-milp-time-limit";
-      result.milp_optimal = coupled.milp_optimal;
-    }
-  }
   double total_data_mbit = 0;
   for (const Device& d : fleet.common.devices) total_data_mbit += d.data_bits / 1e6;
   total_data_mbit = std::nextafter(total_data_mbit, HUGE_VAL);
@@ -218,17 +208,64 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
   return result;
 }
 
+// The coupled MILP (RF) within `time_limit_s`, into `result` where it is tighter (M > 1).
+void tighten_with_coupled_bound(const FleetScenario& fleet, Duplex duplex, double time_limit_s,
+                                FleetBoundResult& result) {
+  if (fleet.num_uavs() < 2 || !(time_limit_s > 0)) return;
+  std::vector<Scenario> alone;
+  for (int m = 0; m < fleet.num_uavs(); ++m) alone.push_back(uav_subscenario(fleet, m, all_devices(fleet)));
+  const bound_internal::CoupledBound coupled = bound_internal::coupled_served_bound(alone, duplex, time_limit_s);
+  result.coupled_upper_bound = coupled.upper_bound;
+  result.seconds += coupled.seconds;
+  if (coupled.upper_bound >= 0 && coupled.upper_bound < result.upper_bound) {
+    result.upper_bound = coupled.upper_bound;
+    result.method = coupled.milp_optimal ? "coupled-milp" : "coupled-milp-time-limit";
+    result.milp_optimal = coupled.milp_optimal;
+  }
+}
+
+}  // namespace
+
+FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const BoundSettings& settings) {
+  require_valid(fleet);
+  // With M > 1 the per-UAV bounds get half the time and the coupled MILP what is left.
+  const bool coupled = fleet.num_uavs() > 1;
+  BoundSettings sums = settings;
+  if (coupled) sums.time_limit_s = settings.time_limit_s / 2;
+  FleetBoundResult result = sum_of_uav_bounds(fleet, duplex, sums);
+  if (coupled) tighten_with_coupled_bound(fleet, duplex, settings.time_limit_s - result.seconds, result);
+  return result;
+}
+
 namespace {
 
-// The fleet bound (a fifth of the time limit at most, as solve() does) into `result`.
-void add_fleet_bound(const FleetScenario& fleet, const Settings& settings, FleetSolveResult& result) {
+// The bound's share of a fleet solve: a fifth of the time limit at most, as solve() does.
+BoundSettings fleet_bound_share(const Settings& settings) {
   BoundSettings bound_settings;
   if (settings.time_limit_s > 0)
     bound_settings.time_limit_s = std::min(bound_settings.time_limit_s, 0.2 * settings.time_limit_s);
   bound_settings.throughput = settings.objective == Objective::MaxThroughput;
-  const FleetBoundResult fleet_upper = fleet_bound(fleet, settings.duplex, bound_settings);
+  return bound_settings;
+}
+
+// The sum of the UAVs' bounds, before the planning, in the bound's share (docs/BOUND.md).
+FleetBoundResult add_fleet_bound(const FleetScenario& fleet, const Settings& settings, FleetSolveResult& result) {
+  const BoundSettings bound_settings = fleet_bound_share(settings);
+  FleetBoundResult fleet_upper = sum_of_uav_bounds(fleet, settings.duplex, bound_settings);
   result.upper_bound = fleet_upper.upper_bound;
   if (bound_settings.throughput) result.throughput_upper_bound_mbit = fleet_upper.throughput_upper_bound_mbit;
+  result.bound_s = fleet_upper.seconds;
+  return fleet_upper;
+}
+
+// The coupled MILP after the planning, in what the sums left of the bound's share and of the
+// time limit: it never takes time from the plan.
+void add_coupled_fleet_bound(const FleetScenario& fleet, const Settings& settings, double time_left_s,
+                             FleetBoundResult& fleet_upper, FleetSolveResult& result) {
+  double budget_s = fleet_bound_share(settings).time_limit_s - fleet_upper.seconds;
+  if (settings.time_limit_s > 0) budget_s = std::min(budget_s, time_left_s);
+  tighten_with_coupled_bound(fleet, settings.duplex, budget_s, fleet_upper);
+  result.upper_bound = fleet_upper.upper_bound;
   result.bound_s = fleet_upper.seconds;
 }
 
@@ -324,7 +361,8 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
 
   // The fleet bound first. With one UAV its own solve computes this very bound (its share is
   // every device).
-  if (settings.compute_bound && num_uavs > 1) add_fleet_bound(fleet, settings, result);
+  FleetBoundResult fleet_upper;
+  if (settings.compute_bound && num_uavs > 1) fleet_upper = add_fleet_bound(fleet, settings, result);
 
   const std::vector<int> association = partition_devices(fleet);
   std::vector<UavPart> parts(num_uavs);
@@ -409,6 +447,8 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
     evaluation = evaluate(fleet, plan);
   }
 
+  if (settings.compute_bound && num_uavs > 1 && evaluation.valid)
+    add_coupled_fleet_bound(fleet, settings, time_left(), fleet_upper, result);
   if (settings.compute_bound && num_uavs == 1 && result.per_uav[0].upper_bound >= 0) {
     result.upper_bound = result.per_uav[0].upper_bound;
     result.throughput_upper_bound_mbit = result.per_uav[0].throughput_upper_bound_mbit;
