@@ -175,6 +175,28 @@ TEST(FleetBound, CoupledBoundCountsADeviceOnceWhereTheSumCountsItForEveryUav) {
   }
 }
 
+// The bound's time limit holds with the coupled MILP (within 10 % plus 1 s): a fleet-m shape
+// (K 80, N 80, M 4 over 1,500 m, FD) whose coupled MILP CBC does not finish in 4 s. With
+// CBC's preprocessing and heuristics on, this MILP ran 13 s past an 11 s limit on a loaded
+// machine; CPU speed changes how far CBC gets, never whether it stops.
+TEST(FleetBound, TimeLimitHoldsWithTheCoupledMilp) {
+  GeneratorRequest request;
+  request.preset = "fleet";
+  request.seed = 1;
+  request.overrides = {{"K", "80"},        {"N", "80"},     {"M", "4"},       {"area", "1500"},
+                       {"start_min", "1"}, {"start_max", "16"}, {"end_min", "30"}, {"end_max", "56"}};
+  const FleetScenario fleet = generate_fleet_scenario(request);
+  BoundSettings settings;
+  settings.time_limit_s = 8.0;
+  const FleetBoundResult b = fleet_bound(fleet, Duplex::FD, settings);
+  EXPECT_LE(b.seconds, 1.1 * settings.time_limit_s + 1.0) << b.method;
+  // On an idle machine the coupled MILP is built and stopped in its share (coupled-milp-time-
+  // limit); on a loaded one the per-UAV MILPs may leave it too little time to be built at
+  // all, and the limit must hold either way.
+  EXPECT_LE(b.upper_bound, fleet.num_devices());
+  EXPECT_GE(b.upper_bound, 0);
+}
+
 TEST(FleetSolve, BenchmarkMethodsApplyToEveryUav) {
   const FleetScenario fleet = generate_fleet_scenario(small_fleet_request(4, 2));
   const Settings settings = quick_settings(Duplex::FD);

@@ -568,6 +568,9 @@ CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex d
   const int K = per_uav.empty() ? 0 : per_uav.front().num_devices();
   try {
     LinearProgram coupled;
+    // Measured on a K 80, M 4 model under load: with CBC's preprocessing and heuristics it
+    // ended 13 s after an 11 s limit; without them on time, with the same bound.
+    coupled.set_prompt_stop(true);
     // The served indicators z_k^m of device k, one per UAV whose relaxation can serve it.
     std::vector<std::vector<std::pair<int, double>>> indicators(K);
     double nonzeros = 0;

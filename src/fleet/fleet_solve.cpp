@@ -177,18 +177,19 @@ std::vector<int> partition_devices(const FleetScenario& fleet) {
 
 namespace {
 
-// min(K, sum_m b_m) with each per-UAV bound given settings.time_limit_s / M (docs/BOUND.md
+// min(K, sum_m b_m), the per-UAV bounds sharing settings.time_limit_s (docs/BOUND.md
 // "Fleets"); the throughput likewise.
 FleetBoundResult sum_of_uav_bounds(const FleetScenario& fleet, Duplex duplex, const BoundSettings& settings) {
   const auto start = Clock::now();
   FleetBoundResult result;
   const int num_uavs = fleet.num_uavs();
-  BoundSettings each = settings;
-  each.time_limit_s = settings.time_limit_s / num_uavs;
   long long served_sum = 0;
   double throughput_sum = 0;
   result.milp_optimal = true;
   for (int m = 0; m < num_uavs; ++m) {
+    // What is left, shared by the UAVs left: one that ran over its share takes it from the next.
+    BoundSettings each = settings;
+    each.time_limit_s = std::max(1e-3, (settings.time_limit_s - seconds_since(start)) / (num_uavs - m));
     result.per_uav.push_back(bound(uav_subscenario(fleet, m, all_devices(fleet)), duplex, each));
     served_sum += result.per_uav.back().upper_bound;
     throughput_sum += result.per_uav.back().throughput_upper_bound_mbit;

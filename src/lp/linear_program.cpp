@@ -261,7 +261,7 @@ LinearProgram::Outcome LinearProgram::minimize(double time_limit_s, bool integer
   }
 
   std::vector<const char*> argv{"Cbc_C_Interface"};
-  state.stoppable_in_search = entries_.size() > kLargeNonzeros;
+  state.stoppable_in_search = prompt_stop_ || entries_.size() > kLargeNonzeros;
   if (state.stoppable_in_search)
     for (const char* option : {"-preprocess", "off", "-cutsOnOff", "off", "-heuristicsOnOff", "off", "-strongBranching", "0"})
       argv.push_back(option);

@@ -36,6 +36,11 @@ class LinearProgram {
   // lower <= sum coefficient * column <= upper; a row without terms is not added.
   void add_row(const std::vector<std::pair<int, double>>& terms, double lower, double upper);
   int num_columns() const { return static_cast<int>(lower_.size()); }
+  // Prompt stop: CBC without its preprocessing, cuts and heuristics, its search stoppable inside
+  // a node LP (as for every large model): the time limit then holds to a fraction of a second
+  // even on a loaded machine, at the price of fewer incumbents (fewer MILPs proven optimal
+  // before the limit). The bound's value is CBC's best bound either way.
+  void set_prompt_stop(bool prompt) { prompt_stop_ = prompt; }
   // Adds every column and row of `other` (a block of a larger program, e.g. one UAV's part of a
   // fleet's relaxation); returns the index here of its column 0.
   int append(const LinearProgram& other);
@@ -67,6 +72,7 @@ class LinearProgram {
   std::vector<bool> integer_;
   std::vector<Entry> entries_;
   std::vector<double> row_lower_, row_upper_;
+  bool prompt_stop_ = false;
 };
 
 }  // namespace uavrelay::lp
