@@ -22,6 +22,7 @@ struct BoundOptions {
   std::string duplex = "fd";
   double time_limit_s = 30;
   bool json = false;
+  bool no_pair_cuts = false;
 };
 
 int run_bound(const BoundOptions& o) {
@@ -33,6 +34,7 @@ int run_bound(const BoundOptions& o) {
   const Duplex duplex = duplex_from_string(o.duplex);
   BoundSettings settings;
   settings.time_limit_s = o.time_limit_s;
+  settings.pair_cuts = !o.no_pair_cuts;
   const BoundResult r = bound(scenario, duplex, settings);
   if (o.json) {
     nlohmann::ordered_json j;
@@ -44,6 +46,8 @@ int run_bound(const BoundOptions& o) {
     j["milp_optimal"] = r.milp_optimal;
     j["throughput_method"] = r.throughput_method;
     j["excluded_devices"] = r.excluded_devices;
+    j["pair_cuts"] = r.pair_cuts;
+    j["pair_cuts_complete"] = r.pair_cuts_complete;
     j["devices"] = scenario.num_devices();
     j["seconds"] = r.seconds;
     std::cout << j.dump(2) << "\n";
@@ -57,6 +61,7 @@ int run_bound(const BoundOptions& o) {
               r.milp_optimal ? " (relaxation solved to optimality)" : " (weaker fallback bound)");
   std::printf("%-28s %s\n", "throughput_method", r.throughput_method.c_str());
   std::printf("%-28s %d\n", "excluded_devices", r.excluded_devices);
+  std::printf("%-28s %d%s\n", "pair_cuts", r.pair_cuts, r.pair_cuts_complete ? "" : " (not every pair examined)");
   std::printf("%-28s %.3f s\n", "seconds", r.seconds);
   return kExitOk;
 }
@@ -69,6 +74,7 @@ void register_bound(CLI::App& app, int& exit_code) {
   sub->add_option("scenario", opts->scenario_path, "scenario JSON file")->required();
   sub->add_option("--duplex", opts->duplex, "fd or hd (default fd)");
   sub->add_option("--time-limit", opts->time_limit_s, "seconds for the MILP before its best proven bound is taken (default 30)");
+  sub->add_flag("--no-pair-cuts", opts->no_pair_cuts, "leave out the proven pairwise cuts z_j + z_k <= 1 (docs/BOUND.md)");
   sub->add_flag("--json", opts->json, "print one JSON object (keys upper_bound, throughput_upper_bound_mbit, ...)");
   sub->footer("Exit status: 0 a bound was computed, 2 unreadable or invalid input.");
   sub->callback([opts, &exit_code] { exit_code = run_guarded([&] { return run_bound(*opts); }); });

@@ -19,6 +19,8 @@ struct BoundSettings {
   // Also solve the throughput LP (throughput_upper_bound_mbit); false leaves it at the
   // simple bound sum_k S_k capped by what each device's link could carry.
   bool throughput = true;
+  // Add the proven pairwise cuts z_j + z_k <= 1 to the MILP (docs/BOUND.md, "Pairwise cuts").
+  bool pair_cuts = true;
 };
 
 struct BoundResult {
@@ -40,6 +42,10 @@ struct BoundResult {
   // Devices the bound's preprocessing excludes (no window, rate threshold out of reach,
   // S_k more than the reachable links or the cache can carry).
   int excluded_devices = 0;
+  // Pairwise cuts z_j + z_k <= 1 proven and added to the MILP, and whether every pair of
+  // servable devices was examined (false: their time share ran out, or no MILP was built).
+  int pair_cuts = 0;
+  bool pair_cuts_complete = false;
   double seconds = 0;  // wall clock of the whole bound
   // Ctrl-C (SIGINT) arrived while the bound ran: it stopped early with a weaker but valid
   // bound, and the signal was passed on to the handler in place before (docs/BOUND.md).

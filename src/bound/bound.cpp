@@ -10,6 +10,7 @@
 #include <numeric>
 #include <vector>
 
+#include "bound/pair_cuts.hpp"
 #include "bound/reach.hpp"
 #include "evaluate/tolerance.hpp"
 #include <functional>
@@ -435,10 +436,56 @@ BoundResult trivial_bound(const Scenario& s, Duplex duplex) {
   return result;
 }
 
+// The pairwise cuts' share of the time left when they start: the MILP keeps the rest.
+constexpr double kPairCutTimeShare = 0.25;
+// The grid of the pairwise programme: an eighth of a step, coarser only when the devices spread
+// over more than 256 such cells (the cost per pair grows with the cells).
+constexpr double kCellsPerStep = 8, kMaxCellsPerAxis = 256;
+
+// Pairwise cuts z_j + z_k <= 1 (docs/BOUND.md, "Pairwise cuts") for every pair of servable
+// devices that no trajectory lets the UAV collect both from. Each cut is valid alone, so when
+// their time share runs out the cuts proven so far are kept (pair_cuts_complete false).
+void add_pair_cuts(BitsModel& m, const Capacities& c, const Scenario& s, const Deadline& deadline,
+                   BoundResult& result) {
+  std::vector<int> index;
+  std::vector<bound_detail::PairCutDevice> devices;
+  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
+  for (int k = 0; k < c.num_devices; ++k) {
+    if (!c.servable[k] || m.served[k] < 0) continue;
+    const Device& dev = s.devices[k];
+    index.push_back(k);
+    devices.push_back({dev.position_m, c.windows[k].uplink_first, c.windows[k].uplink_last, c.needed_mbit[k],
+                       dev.power_w * (1 + kTolerance)});
+    min_x = std::min(min_x, dev.position_m.x);
+    max_x = std::max(max_x, dev.position_m.x);
+    min_y = std::min(min_y, dev.position_m.y);
+    max_y = std::max(max_y, dev.position_m.y);
+  }
+  if (devices.size() < 2) {
+    result.pair_cuts_complete = true;
+    return;
+  }
+  const double v_delta = s.max_speed_mps * s.slot_s;
+  const double cell_m = std::max({v_delta / kCellsPerStep, std::hypot(max_x - min_x, max_y - min_y) / kMaxCellsPerAxis,
+                                  1e-3});
+  const Deadline cut_deadline(Clock::now(), kPairCutTimeShare * deadline.left_s());
+  const bound_detail::PairCutProver prover(s, devices, kTolerance, cell_m);
+  const int n = static_cast<int>(devices.size());
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (cut_deadline.passed() || deadline.passed()) return;
+      if (!prover.conflict(a, b)) continue;
+      m.lp.add_row({{m.served[index[a]], 1.0}, {m.served[index[b]], 1.0}}, -kInf, 1);
+      ++result.pair_cuts;
+    }
+  }
+  result.pair_cuts_complete = true;
+}
+
 // max-served: the MILP (ingredients 1-6), or the knapsack when it cannot be built or solved in
 // time. Fills upper_bound, method, milp_optimal.
-void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, const Deadline& deadline,
-                  BoundResult& result) {
+void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, const BoundSettings& settings,
+                  const Deadline& deadline, BoundResult& result) {
   const int K = c.num_devices;
   const int knapsack = knapsack_bound(c, duplex);
   result.upper_bound = knapsack;
@@ -473,6 +520,7 @@ void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, 
       m.lp.add_row(cap_row, -kInf, 0);
     }
     add_uplink_shares(m, c, c.servable, threshold, c.worst_ratio_servable, deadline);
+    if (settings.pair_cuts) add_pair_cuts(m, c, scenario, deadline, result);
     check(deadline);
     const auto outcome = m.lp.minimize(deadline.left_s(), /*integer_objective=*/true);
     if (!outcome.usable_bound) return;
@@ -536,7 +584,7 @@ BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& 
     result.throughput_method = "simple";
     const bool levels_ready = c.power_levels_w.size() < 2 || !c.worst_ratio_servable.empty();
     if (levels_ready) {
-      served_bound(c, scenario, duplex, deadline, result);
+      served_bound(c, scenario, duplex, settings, deadline, result);
       if (settings.throughput) throughput_bound(c, deadline, result);
     } else {
       result.upper_bound = knapsack_bound(c, duplex);
