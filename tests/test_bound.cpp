@@ -131,11 +131,18 @@ std::vector<RandomCase> random_cases() {
   return cases;  // 2 rounds x 5 presets x 2 caches x 2 deadlines x 2 modes = 80
 }
 
+// No certified plan serves both devices of a proven pairwise cut.
+void expect_no_cut_pair_served(const Evaluation& ev, const BoundResult& b, const std::string& what) {
+  for (const auto& [j, k] : b.pair_cut_devices)
+    EXPECT_FALSE(ev.devices[j].served && ev.devices[k].served) << what << ": cut " << j << " " << k;
+}
+
 void expect_below_bound(const Scenario& s, Duplex duplex, const Plan& plan, const BoundResult& b,
                         const std::string& what) {
   const Evaluation ev = evaluate(s, plan);
   ASSERT_TRUE(ev.valid) << what;
   EXPECT_LE(ev.served, b.upper_bound) << what;
+  expect_no_cut_pair_served(ev, b, what);
   // The LP throughput bound holds for any plan, partial deliveries included.
   EXPECT_LE(ev.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9) + 1e-9) << what;
   (void)duplex;
@@ -144,7 +151,7 @@ void expect_below_bound(const Scenario& s, Duplex duplex, const Plan& plan, cons
 // The 80 random cases, one duplex mode: the bound is compared with the equal-share plan of
 // every case and with a solved plan on two cases of three. Returns the counts compared.
 struct Compared {
-  int equal_share = 0, solved = 0, sca = 0;
+  int equal_share = 0, solved = 0, sca = 0, pair_cuts = 0;
 };
 Compared compare_on_random_cases(Duplex duplex) {
   Compared n;
@@ -154,13 +161,16 @@ Compared compare_on_random_cases(Duplex duplex) {
     const Scenario s = make_case(c);
     const std::string what = c.preset + " seed " + std::to_string(c.seed) + " " + to_string(c.duplex) +
                              " C " + std::to_string(c.cache_mbit) + (c.tight_deadlines ? " tight" : " loose");
-    const BoundResult b = bound(s, c.duplex);
+    const BoundResult b = bound(s, c.duplex);  // pairwise cuts on (the default)
+    EXPECT_TRUE(b.pair_cuts_complete) << what;
+    n.pair_cuts += b.pair_cuts;
     EXPECT_TRUE(b.milp_optimal) << what;
     EXPECT_EQ(b.method, "milp") << what;
     EXPECT_GE(b.upper_bound, 0);
     EXPECT_LE(b.upper_bound, s.num_devices());
     if (const auto ev = equal_share_evaluation(s, c.duplex)) {
       EXPECT_LE(ev->served, b.upper_bound) << what;
+      expect_no_cut_pair_served(*ev, b, what + " equal share");
       EXPECT_LE(ev->total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9)) << what;
       ++compared_equal_share;
     }
@@ -196,6 +206,7 @@ Compared compare_on_random_cases(Duplex duplex) {
 // bound with >= 50 equal-share plans and >= 50 solved plans (>= 12 of them by SCA).
 TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenariosFD) {
   const Compared n = compare_on_random_cases(Duplex::FD);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "pair cuts %d\n", n.pair_cuts);
   EXPECT_GE(n.equal_share, 20);
   EXPECT_GE(n.solved, 26);
   EXPECT_GE(n.sca, 6);
@@ -203,6 +214,7 @@ TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenariosFD) {
 
 TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenariosHD) {
   const Compared n = compare_on_random_cases(Duplex::HD);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "pair cuts %d\n", n.pair_cuts);
   EXPECT_GE(n.equal_share, 20);
   EXPECT_GE(n.solved, 26);
   EXPECT_GE(n.sca, 6);
@@ -220,6 +232,66 @@ Scenario easy_five(double cache_mbit) {
     s.devices.push_back(make_device("d" + std::to_string(k + 1), {x, x - 300}, 20, 2, 12));
   }
   return s;
+}
+
+// Two devices 2 km apart, west (0, 0) and east (2000, 0), 60 Mbit each, both sending only in
+// slots 40 and 41 of 100; the UAV starts and ends at the midpoint (1000, 0), which is also the
+// gateway. The full-band uplink Mbit per slot (P_k 10 dBm, H 100 m, B 20 MHz, delta 0.5 s) at a
+// ground distance d: c(25) = 100.2, c(825) = 29.9, c(1150) = 20.5. Without cuts the relaxation
+// puts the UAV within 25 m of each device (its reach region in slot 40 is a disc of 975 m around
+// the midpoint) and needs only 60 / 100.2 + 60 / 100.2 = 1.2 of the two slots: bound 2.
+// With the cut: west needs a_40 c_w[40] + a_41 c_w[41] >= 60 with shares <= 1, so one of the two
+// slots has c_w >= 30, i.e. the UAV within 825 m of west; one step is 25 m, so in both slots it is
+// within 850 m of west, at least 1150 m from east, and east collects at most 2 * 20.5 = 41 < 60.
+// So no plan serves both: bound 1.
+Scenario two_devices_at_the_ends() {
+  Scenario s = default_scenario(100);
+  s.gateway_m = {1000, 0};
+  s.start_m = {1000, 0};
+  s.end_m = {1000, 0};
+  s.devices.push_back(make_device("west", {0, 0}, 60, 40, 41));
+  s.devices.push_back(make_device("east", {2000, 0}, 60, 40, 41));
+  return s;
+}
+
+TEST(Bound, PairwiseCutProvesThatTwoDevicesAtTheEndsCannotBothBeServed) {
+  const Scenario s = two_devices_at_the_ends();
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    BoundSettings without;
+    without.pair_cuts = false;
+    const BoundResult loose = bound(s, d, without);
+    EXPECT_EQ(loose.upper_bound, 2) << to_string(d);
+    EXPECT_EQ(loose.pair_cuts, 0) << to_string(d);
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.upper_bound, 1) << to_string(d);
+    EXPECT_EQ(b.method, "milp") << to_string(d);
+    EXPECT_EQ(b.pair_cuts, 1) << to_string(d);
+    EXPECT_TRUE(b.pair_cuts_complete) << to_string(d);
+    ASSERT_EQ(b.pair_cut_devices.size(), 1u);
+    EXPECT_EQ(b.pair_cut_devices[0], std::make_pair(0, 1));
+  }
+}
+
+// The same two slots with the devices 300 m either side of the midpoint and 50 Mbit each: the
+// UAV at the midpoint has c(300) = 61.6 Mbit per slot to each, so half of each slot to each
+// device collects 61.6 > 50 Mbit from both. No cut may be proven; a solve serves both, and its
+// certified plan is checked against the cuts too.
+TEST(Bound, PairwiseCutIsNotProvenForAPairThatAPlanServes) {
+  Scenario s = two_devices_at_the_ends();
+  s.devices[0] = make_device("west", {700, 0}, 50, 40, 41);
+  s.devices[1] = make_device("east", {1300, 0}, 50, 40, 41);
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.pair_cuts, 0) << to_string(d);
+    EXPECT_TRUE(b.pair_cuts_complete) << to_string(d);
+    EXPECT_EQ(b.upper_bound, 2) << to_string(d);
+    Settings settings;
+    settings.duplex = d;
+    const SolveResult r = solve(s, settings);
+    ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+    EXPECT_EQ(r.evaluation.served, 2) << to_string(d);
+    expect_below_bound(s, d, r.plan, b, "two devices 600 m apart");
+  }
 }
 
 TEST(Bound, DeviceThatCannotBeReachedInTimeIsExcluded) {

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
@@ -46,6 +48,8 @@ struct BoundResult {
   // servable devices was examined (false: their time share ran out, or no MILP was built).
   int pair_cuts = 0;
   bool pair_cuts_complete = false;
+  // The device index pairs (j < k, 0-based) of those cuts: no plan serves both.
+  std::vector<std::pair<int, int>> pair_cut_devices;
   double seconds = 0;  // wall clock of the whole bound
   // Ctrl-C (SIGINT) arrived while the bound ran: it stopped early with a weaker but valid
   // bound, and the signal was passed on to the handler in place before (docs/BOUND.md).

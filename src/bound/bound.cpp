@@ -477,6 +477,7 @@ void add_pair_cuts(BitsModel& m, const Capacities& c, const Scenario& s, const D
       if (!prover.conflict(a, b)) continue;
       m.lp.add_row({{m.served[index[a]], 1.0}, {m.served[index[b]], 1.0}}, -kInf, 1);
       ++result.pair_cuts;
+      result.pair_cut_devices.push_back({index[a], index[b]});
     }
   }
   result.pair_cuts_complete = true;
