@@ -294,6 +294,56 @@ TEST(Bound, PairwiseCutIsNotProvenForAPairThatAPlanServes) {
   }
 }
 
+// Random drops where pairs do conflict: 5 devices spread along 3 km, short windows (2-3 slots)
+// inside slots 25..45 of 60, 40-70 Mbit each. Every proven cut is checked against the plans of
+// two solves (fixed-trajectory and SCA) and the equal-share plan: none serves both devices of a
+// cut. The seeds are fixed; the counts make sure the check is not vacuous (cuts are proven,
+// and pairs are served).
+TEST(Bound, NoPlanServesBothDevicesOfAProvenCutOnRandomDrops) {
+  int cuts = 0, served_pairs = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> x(0, 3000), y(0, 200), data(40, 70);
+    std::uniform_int_distribution<int> start(25, 43), length(2, 3);
+    Scenario s = default_scenario(60);
+    s.gateway_m = {1500, 100};
+    s.start_m = {1500, 100};
+    s.end_m = {1500, 100};
+    for (int k = 0; k < 5; ++k) {
+      const int first = start(rng);
+      s.devices.push_back(make_device("d" + std::to_string(k + 1), {x(rng), y(rng)}, data(rng), first,
+                                      first + length(rng) - 1));
+    }
+    const Duplex duplex = seed % 2 ? Duplex::FD : Duplex::HD;
+    const std::string what = "seed " + std::to_string(seed) + " " + to_string(duplex);
+    const BoundResult b = bound(s, duplex);
+    EXPECT_TRUE(b.pair_cuts_complete) << what;
+    cuts += b.pair_cuts;
+    std::vector<Evaluation> evaluations;
+    if (const auto ev = equal_share_evaluation(s, duplex)) evaluations.push_back(*ev);
+    for (Method method : {Method::FixedTrajectory, Method::SCA}) {
+      Settings settings;
+      settings.duplex = duplex;
+      settings.method = method;
+      settings.compute_bound = false;  // independent of the bound it is compared with
+      settings.max_iterations = 8;
+      const SolveResult r = solve(s, settings);
+      ASSERT_TRUE(has_certified_plan(r.status)) << what << ": " << r.message;
+      evaluations.push_back(evaluate(s, r.plan));
+    }
+    for (const Evaluation& ev : evaluations) {
+      ASSERT_TRUE(ev.valid) << what;
+      EXPECT_LE(ev.served, b.upper_bound) << what;
+      expect_no_cut_pair_served(ev, b, what);
+      for (int j = 0; j < 5; ++j)
+        for (int k = j + 1; k < 5; ++k) served_pairs += ev.devices[j].served && ev.devices[k].served;
+    }
+  }
+  EXPECT_GE(cuts, 5);
+  EXPECT_GE(served_pairs, 5);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "cuts %d served pairs %d\n", cuts, served_pairs);
+}
+
 TEST(Bound, DeviceThatCannotBeReachedInTimeIsExcluded) {
   Scenario s = easy_five(1000);
   // 100 km away, sending only in slots 2..4: the UAV is within 3 * 25 m of q_I, so the link
