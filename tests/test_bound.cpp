@@ -3,6 +3,7 @@
 // resources, and wired into solve (gap, status optimal).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -299,21 +300,26 @@ TEST(Bound, PairwiseCutIsNotProvenForAPairThatAPlanServes) {
 // two solves (fixed-trajectory and SCA) and the equal-share plan: none serves both devices of a
 // cut. The seeds are fixed; the counts make sure the check is not vacuous (cuts are proven,
 // and pairs are served).
+Scenario conflicting_drop(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> x(0, 3000), y(0, 200), data(40, 70);
+  std::uniform_int_distribution<int> start(25, 43), length(2, 3);
+  Scenario s = default_scenario(60);
+  s.gateway_m = {1500, 100};
+  s.start_m = {1500, 100};
+  s.end_m = {1500, 100};
+  for (int k = 0; k < 5; ++k) {
+    const int first = start(rng);
+    s.devices.push_back(make_device("d" + std::to_string(k + 1), {x(rng), y(rng)}, data(rng), first,
+                                    first + length(rng) - 1));
+  }
+  return s;
+}
+
 TEST(Bound, NoPlanServesBothDevicesOfAProvenCutOnRandomDrops) {
   int cuts = 0, served_pairs = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> x(0, 3000), y(0, 200), data(40, 70);
-    std::uniform_int_distribution<int> start(25, 43), length(2, 3);
-    Scenario s = default_scenario(60);
-    s.gateway_m = {1500, 100};
-    s.start_m = {1500, 100};
-    s.end_m = {1500, 100};
-    for (int k = 0; k < 5; ++k) {
-      const int first = start(rng);
-      s.devices.push_back(make_device("d" + std::to_string(k + 1), {x(rng), y(rng)}, data(rng), first,
-                                      first + length(rng) - 1));
-    }
+    const Scenario s = conflicting_drop(seed);
     const Duplex duplex = seed % 2 ? Duplex::FD : Duplex::HD;
     const std::string what = "seed " + std::to_string(seed) + " " + to_string(duplex);
     const BoundResult b = bound(s, duplex);
@@ -342,6 +348,54 @@ TEST(Bound, NoPlanServesBothDevicesOfAProvenCutOnRandomDrops) {
   EXPECT_GE(cuts, 5);
   EXPECT_GE(served_pairs, 5);
   if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "cuts %d served pairs %d\n", cuts, served_pairs);
+}
+
+// More speed, device power, slots, cache or a longer window never lower the bound with its cuts,
+// and never prove a cut the base drop did not (docs/BOUND.md: the programme only loosens).
+TEST(Bound, PairwiseCutsOnlyDisappearWithMoreResources) {
+  int base_cuts = 0, compared = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Scenario base = conflicting_drop(seed);
+    const Duplex d = seed % 2 ? Duplex::FD : Duplex::HD;
+    const BoundResult b0 = bound(base, d);
+    base_cuts += b0.pair_cuts;
+    auto expect_looser = [&](const Scenario& more, const char* what) {
+      const BoundResult b1 = bound(more, d);
+      EXPECT_GE(b1.upper_bound, b0.upper_bound) << what << " seed " << seed;
+      // A device the base drop excludes may become servable, and then be cut from others: the
+      // cuts are compared only when the preprocessing excludes the same devices (it only
+      // excludes fewer with more resources, so the same number means the same devices).
+      if (b1.excluded_devices != b0.excluded_devices) return;
+      ++compared;
+      for (const auto& pair : b1.pair_cut_devices)
+        EXPECT_NE(std::find(b0.pair_cut_devices.begin(), b0.pair_cut_devices.end(), pair), b0.pair_cut_devices.end())
+            << what << " seed " << seed << ": new cut " << pair.first << " " << pair.second;
+    };
+    Scenario more = base;
+    more.max_speed_mps *= 1.5;
+    expect_looser(more, "V x1.5");
+    more = base;
+    for (Device& dev : more.devices) dev.power_w *= 4;
+    expect_looser(more, "P_k x4");
+    more = base;
+    more.slots += 10;
+    expect_looser(more, "N + 10");
+    more = base;
+    more.cache_bits *= 2;
+    expect_looser(more, "cache x2");
+    more = base;
+    for (Device& dev : more.devices) dev.start_slot -= 1;  // a longer uplink window
+    expect_looser(more, "s_k - 1");
+  }
+  EXPECT_GE(base_cuts, 5);
+  EXPECT_GE(compared, 30);  // of the 60 variants
+  // The two devices at the ends: at 100 times the speed the UAV crosses the 2 km in one slot, so
+  // it can be above each device in one of the two slots, and no cut is proven.
+  Scenario fast = two_devices_at_the_ends();
+  fast.max_speed_mps *= 100;
+  const BoundResult b = bound(fast, Duplex::FD);
+  EXPECT_EQ(b.pair_cuts, 0);
+  EXPECT_EQ(b.upper_bound, 2);
 }
 
 TEST(Bound, DeviceThatCannotBeReachedInTimeIsExcluded) {

@@ -438,9 +438,10 @@ BoundResult trivial_bound(const Scenario& s, Duplex duplex) {
 
 // The pairwise cuts' share of the time left when they start: the MILP keeps the rest.
 constexpr double kPairCutTimeShare = 0.25;
-// The grid of the pairwise programme: an eighth of a step, coarser only when the devices spread
-// over more than 256 such cells (the cost per pair grows with the cells).
-constexpr double kCellsPerStep = 8, kMaxCellsPerAxis = 256;
+// The grid of the pairwise programme: 256 cells across the devices' spread. It depends on the
+// device positions only, so that more speed, slots, power or longer windows can only loosen the
+// programme (docs/BOUND.md, "Pairwise cuts": the bound stays monotone).
+constexpr double kCellsAcrossDevices = 256;
 
 // Pairwise cuts z_j + z_k <= 1 (docs/BOUND.md, "Pairwise cuts") for every pair of servable
 // devices that no trajectory lets the UAV collect both from. Each cut is valid alone, so when
@@ -465,9 +466,7 @@ void add_pair_cuts(BitsModel& m, const Capacities& c, const Scenario& s, const D
     result.pair_cuts_complete = true;
     return;
   }
-  const double v_delta = s.max_speed_mps * s.slot_s;
-  const double cell_m = std::max({v_delta / kCellsPerStep, std::hypot(max_x - min_x, max_y - min_y) / kMaxCellsPerAxis,
-                                  1e-3});
+  const double cell_m = std::max(std::hypot(max_x - min_x, max_y - min_y) / kCellsAcrossDevices, 1e-3);
   const Deadline cut_deadline(Clock::now(), kPairCutTimeShare * deadline.left_s());
   const bound_detail::PairCutProver prover(s, devices, kTolerance, cell_m);
   const int n = static_cast<int>(devices.size());
