@@ -13,6 +13,17 @@ add_test(NAME cli_bound_json_throughput
          COMMAND ${_bound_expect} 0 [=["throughput_upper_bound_mbit": [0-9.]+,]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_tiny} --json --duplex hd)
 add_test(NAME cli_bound_json_seconds
          COMMAND ${_bound_expect} 0 [=["seconds": [0-9.e-]+]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_tiny} --json)
+# Pairwise cuts (docs/BOUND.md): two devices 2 km apart sending in the same two slots; the cut
+# makes the bound 1, --no-pair-cuts leaves it at 2.
+set(_bound_two_ends ${UAVRELAY_FIXTURES}/two-ends.scenario.json)
+add_test(NAME cli_bound_pair_cuts_text
+         COMMAND ${_bound_expect} 0 [=[pair_cuts +1]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_two_ends})
+add_test(NAME cli_bound_pair_cuts_bound
+         COMMAND ${_bound_expect} 0 [=[upper_bound +1 / 2]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_two_ends})
+add_test(NAME cli_bound_pair_cuts_json
+         COMMAND ${_bound_expect} 0 [=["pair_cuts": 1,]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_two_ends} --json)
+add_test(NAME cli_bound_no_pair_cuts
+         COMMAND ${_bound_expect} 0 [=[upper_bound +2 / 2]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_two_ends} --no-pair-cuts)
 add_test(NAME cli_bound_bad_duplex
          COMMAND ${_bound_expect} 2 [=[duplex]=] -- ${UAVRELAY_CLI_EXE} bound ${_bound_tiny} --duplex xd)
 add_test(NAME cli_bound_missing_file
