@@ -57,11 +57,26 @@ void slot_gain(const double* before, double* after, int top, double bucket, doub
 struct PairCutProver::PairTables {
   int first = 0, last = -1;  // 0-based slot span of the two windows
   int cells = 0, reach = 0;  // cells of the axis [0, L]; cells one step can cross
-  // Per slot of the span: the allowed cells [lo, hi], and per cell the rates of j and k (0
-  // outside the device's window).
-  std::vector<int> lo, hi;
-  std::vector<std::vector<double>> rate_j, rate_k;
+  double cells_to_k = 0;     // L / h
+  // Per slot of the span: the allowed cells [lo, hi]; whether j and k may send; the grid index
+  // of the distance from each device to the region the UAV can reach.
+  std::vector<int> lo, hi, reach_j, reach_k;
+  std::vector<char> in_j, in_k;
+  const std::vector<double>* table_j = nullptr;  // rate by distance index
+  const std::vector<double>* table_k = nullptr;
   double needed_j = 0, needed_k = 0;
+
+  static double lookup(const std::vector<double>& table, int m) {
+    return table[std::min(m, static_cast<int>(table.size()) - 1)];
+  }
+  // Rates in cell c of slot s: at the cell's smallest distance to 0 (j) or L (k), as grid
+  // indices rounded down, and never closer than the reachable region; 0 outside the window.
+  double rate_j(int s, int c) const { return in_j[s] ? lookup(*table_j, std::max(c, reach_j[s])) : 0.0; }
+  double rate_k(int s, int c) const {
+    if (!in_k[s]) return 0.0;
+    const int to_k = std::max(0, static_cast<int>(std::floor(cells_to_k - c - 1 - 1e-9)));
+    return lookup(*table_k, std::max(to_k, reach_k[s]));
+  }
 };
 
 PairCutProver::PairCutProver(const Scenario& scenario, std::vector<PairCutDevice> devices, double tolerance,
@@ -104,11 +119,6 @@ PairCutProver::PairCutProver(const Scenario& scenario, std::vector<PairCutDevice
   }
 }
 
-double PairCutProver::rate(int k, int m) const {
-  const std::vector<double>& table = rate_by_distance_[k];
-  return table[std::clamp(m, 0, static_cast<int>(table.size()) - 1)];
-}
-
 PairCutProver::PairTables PairCutProver::tables(int j, int k) const {
   PairTables t;
   const PairCutDevice& dj = devices_[j];
@@ -135,8 +145,13 @@ PairCutProver::PairTables PairCutProver::tables(int j, int k) const {
   const int span = t.last - t.first + 1;
   t.lo.resize(span);
   t.hi.resize(span);
-  t.rate_j.assign(span, std::vector<double>(t.cells, 0.0));
-  t.rate_k = t.rate_j;
+  t.reach_j.assign(span, 0);
+  t.reach_k.assign(span, 0);
+  t.in_j.assign(span, 0);
+  t.in_k.assign(span, 0);
+  t.table_j = &rate_by_distance_[j];
+  t.table_k = &rate_by_distance_[k];
+  t.cells_to_k = L / cell_m_;
   for (int s = 0; s < span; ++s) {
     const int i = t.first + s;
     // Reach, projected: |s - start| <= i step + endpoint and |s - end| <= (N-1-i) step + endpoint.
@@ -148,15 +163,10 @@ PairCutProver::PairTables PairCutProver::tables(int j, int k) const {
     if (lo > hi) std::swap(lo, hi);  // empty only by rounding: keep the loosest reading
     t.lo[s] = std::clamp(static_cast<int>(std::floor(lo / cell_m_)), 0, t.cells - 1);
     t.hi[s] = std::clamp(static_cast<int>(std::floor(hi / cell_m_)), 0, t.cells - 1);
-    const bool in_j = dj.uplink_first <= i + 1 && i + 1 <= dj.uplink_last;
-    const bool in_k = dk.uplink_first <= i + 1 && i + 1 <= dk.uplink_last;
-    for (int c = 0; c < t.cells; ++c) {
-      // Smallest distance of cell [c h, (c+1) h] to 0 and to L, as grid indices rounded down.
-      const int to_j = c;
-      const int to_k = std::max(0, static_cast<int>(std::floor(L / cell_m_ - c - 1 - 1e-9)));
-      if (in_j) t.rate_j[s][c] = rate(j, std::max(to_j, reach_distance_index_[j][i]));
-      if (in_k) t.rate_k[s][c] = rate(k, std::max(to_k, reach_distance_index_[k][i]));
-    }
+    t.in_j[s] = dj.uplink_first <= i + 1 && i + 1 <= dj.uplink_last;
+    t.in_k[s] = dk.uplink_first <= i + 1 && i + 1 <= dk.uplink_last;
+    if (t.in_j[s]) t.reach_j[s] = reach_distance_index_[j][i];
+    if (t.in_k[s]) t.reach_k[s] = reach_distance_index_[k][i];
   }
   return t;
 }
@@ -194,7 +204,7 @@ double PairCutProver::second_given_first(const PairTables& t, int buckets) const
     for (int c = t.lo[s]; c <= t.hi[s]; ++c) {
       double* cell = &value[static_cast<size_t>(c) * width];
       std::copy(cell, cell + width, scratch.begin());
-      slot_gain(scratch.data(), cell, top, bucket, t.rate_j[s][c], t.rate_k[s][c], T, window);
+      slot_gain(scratch.data(), cell, top, bucket, t.rate_j(s, c), t.rate_k(s, c), T, window);
     }
   }
   double best = kNegInf;
@@ -227,16 +237,17 @@ bool PairCutProver::simple_path_serves_both(const PairTables& t) const {
     double y = 0, x = 0;
     for (int s = 0; s < span; ++s) {
       const int c = path[s];
-      y += T * t.rate_k[s][c];
-      if (t.rate_j[s][c] > 0) order.push_back({t.rate_k[s][c] / t.rate_j[s][c], s});
+      const double rate_j = t.rate_j(s, c), rate_k = t.rate_k(s, c);
+      y += T * rate_k;
+      if (rate_j > 0) order.push_back({rate_k / rate_j, s});
     }
     std::sort(order.begin(), order.end());
     for (const auto& [ratio, s] : order) {
       if (x >= goal_j) break;
-      const double rate_j = t.rate_j[s][path[s]];
+      const double rate_j = t.rate_j(s, path[s]);
       const double a = std::min(T, (goal_j - x) / rate_j);
       x += a * rate_j;
-      y -= a * t.rate_k[s][path[s]];
+      y -= a * t.rate_k(s, path[s]);
     }
     if (x >= t.needed_j && y >= t.needed_k * (1 + 1e-6)) return true;
   }

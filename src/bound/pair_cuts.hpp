@@ -46,8 +46,6 @@ class PairCutProver {
   PairTables tables(int j, int k) const;
   double second_given_first(const PairTables& t, int buckets) const;
   bool simple_path_serves_both(const PairTables& t) const;
-  // Full-band uplink Mbit of device k in a slot at ground distance index m (distance >= m h).
-  double rate(int k, int m) const;
 
   const Scenario& scenario_;
   std::vector<PairCutDevice> devices_;
