@@ -350,6 +350,81 @@ TEST(Bound, NoPlanServesBothDevicesOfAProvenCutOnRandomDrops) {
   if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "cuts %d served pairs %d\n", cuts, served_pairs);
 }
 
+// Plans aimed at breaking a cut: for every proven pair of the random conflicting drops, the UAV
+// flies at full speed to a point on the segment between the two devices (17 points, the
+// devices included), hovers there and flies back in time; in every slot the uplink band goes
+// to j first, in the slots of best rate ratio, until j has S_j (fractional knapsack), the rest
+// to k. The evaluator measures both uplinks; no such plan may collect both devices' data (the
+// cut's claim), and the count makes sure the plans get close (k collects at least half).
+TEST(Bound, NoTrajectoryCollectsBothDevicesOfAProvenCut) {
+  int plans = 0, close = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Scenario s = conflicting_drop(seed);
+    const Duplex d = seed % 2 ? Duplex::FD : Duplex::HD;
+    const BoundResult b = bound(s, d);
+    const double step = s.max_speed_mps * s.slot_s;
+    for (const auto& [j, k] : b.pair_cut_devices) {
+      for (int point = 0; point <= 16; ++point) {
+        for (const auto& [first, second] : {std::make_pair(j, k), std::make_pair(k, j)}) {
+          const Vec2 a = s.devices[first].position_m, c = s.devices[second].position_m;
+          const Vec2 target{a.x + (c.x - a.x) * point / 16.0, a.y + (c.y - a.y) * point / 16.0};
+          const Vec2 from = s.start_m;
+          const double distance = std::hypot(target.x - from.x, target.y - from.y);
+          Plan plan = empty_plan(s, d);
+          for (int n = 1; n <= s.slots; ++n) {
+            // Out at full speed, hover, back at full speed (start = end); each step <= V delta.
+            const double along = std::min({distance, (n - 1) * step, (s.slots - n) * step});
+            const double t = distance > 0 ? along / distance : 0.0;
+            plan.trajectory_m[n - 1] = {from.x + (target.x - from.x) * t, from.y + (target.y - from.y) * t};
+          }
+          // Full-band Mbit per slot of each device at the plan's positions.
+          auto mbit = [&](int device, int n) {
+            const Device& dev = s.devices[device];
+            if (n < dev.start_slot || n > dev.end_slot) return 0.0;
+            const double d2 = squared_link_distance(s.altitude_m, plan.trajectory_m[n - 1], dev.position_m);
+            const double snr = link_snr(std::exp(-kEulerGamma), s.ref_gain, dev.power_w, d2, s.pathloss_exponent, s.noise_w);
+            return link_rate_bps(1.0, s.bandwidth_hz, snr) * s.slot_s / 1e6;
+          };
+          std::vector<std::pair<double, int>> order;
+          for (int n = 1; n <= s.slots; ++n)
+            if (mbit(first, n) > 0) order.push_back({mbit(second, n) / mbit(first, n), n});
+          std::sort(order.begin(), order.end());
+          double need = s.devices[first].data_bits / 1e6;
+          std::vector<double> share(s.slots + 1, 0.0);
+          for (const auto& [ratio, n] : order) {
+            if (need <= 0) break;
+            share[n] = std::min(1.0, need / mbit(first, n));
+            need -= share[n] * mbit(first, n);
+          }
+          for (int n = 1; n <= s.slots; ++n) {
+            DevicePlan& df = plan.devices[first];
+            DevicePlan& ds = plan.devices[second];
+            if (mbit(first, n) > 0 && share[n] > 0) {
+              df.uplink_bandwidth[n - 1] = share[n];
+              df.uplink_power_w[n - 1] = s.devices[first].power_w;
+            }
+            if (mbit(second, n) > 0 && share[n] < 1) {
+              ds.uplink_bandwidth[n - 1] = 1 - share[n];
+              ds.uplink_power_w[n - 1] = s.devices[second].power_w;
+            }
+          }
+          const Evaluation ev = evaluate(s, plan);
+          const bool both = ev.devices[first].uplink_bits >= s.devices[first].data_bits &&
+                            ev.devices[second].uplink_bits >= s.devices[second].data_bits;
+          EXPECT_FALSE(both) << "seed " << seed << " cut " << j << " " << k << " point " << point;
+          ++plans;
+          if (ev.devices[first].uplink_bits >= s.devices[first].data_bits * (1 - 1e-9) &&
+              ev.devices[second].uplink_bits >= 0.5 * s.devices[second].data_bits)
+            ++close;
+        }
+      }
+    }
+  }
+  EXPECT_GE(plans, 100);
+  EXPECT_GE(close, 5);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "plans %d close %d\n", plans, close);
+}
+
 // More speed, device power, slots, cache or a longer window never lower the bound with its cuts,
 // and never prove a cut the base drop did not (docs/BOUND.md: the programme only loosens).
 TEST(Bound, PairwiseCutsOnlyDisappearWithMoreResources) {
