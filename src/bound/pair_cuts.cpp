@@ -34,7 +34,8 @@ void slot_gain(const double* before, double* after, int top, double bucket, doub
   // after[i2] = max over i in [i2 - 1 - w, i2 - 1] of before[i] + full_k - (i2 - i - 1) beta, with
   // beta = b c_k / c_j and w = floor(T c_j / b), and before[i2] + full_k.
   const double beta = bucket * c_k / c_j;
-  const double reach = std::floor(T * c_j / bucket);
+  // 1e-12 more, so that rounding never forbids a move a full share makes exactly.
+  const double reach = std::floor(T * c_j / bucket * (1 + 1e-12));
   const int w = reach >= top ? top : static_cast<int>(reach);
   window.clear();
   for (int i2 = 0; i2 <= top; ++i2) {
