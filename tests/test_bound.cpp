@@ -3,6 +3,7 @@
 // resources, and wired into solve (gap, status optimal).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -131,11 +132,18 @@ std::vector<RandomCase> random_cases() {
   return cases;  // 2 rounds x 5 presets x 2 caches x 2 deadlines x 2 modes = 80
 }
 
+// No certified plan serves both devices of a proven pairwise cut.
+void expect_no_cut_pair_served(const Evaluation& ev, const BoundResult& b, const std::string& what) {
+  for (const auto& [j, k] : b.pair_cut_devices)
+    EXPECT_FALSE(ev.devices[j].served && ev.devices[k].served) << what << ": cut " << j << " " << k;
+}
+
 void expect_below_bound(const Scenario& s, Duplex duplex, const Plan& plan, const BoundResult& b,
                         const std::string& what) {
   const Evaluation ev = evaluate(s, plan);
   ASSERT_TRUE(ev.valid) << what;
   EXPECT_LE(ev.served, b.upper_bound) << what;
+  expect_no_cut_pair_served(ev, b, what);
   // The LP throughput bound holds for any plan, partial deliveries included.
   EXPECT_LE(ev.total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9) + 1e-9) << what;
   (void)duplex;
@@ -144,7 +152,7 @@ void expect_below_bound(const Scenario& s, Duplex duplex, const Plan& plan, cons
 // The 80 random cases, one duplex mode: the bound is compared with the equal-share plan of
 // every case and with a solved plan on two cases of three. Returns the counts compared.
 struct Compared {
-  int equal_share = 0, solved = 0, sca = 0;
+  int equal_share = 0, solved = 0, sca = 0, pair_cuts = 0;
 };
 Compared compare_on_random_cases(Duplex duplex) {
   Compared n;
@@ -154,13 +162,16 @@ Compared compare_on_random_cases(Duplex duplex) {
     const Scenario s = make_case(c);
     const std::string what = c.preset + " seed " + std::to_string(c.seed) + " " + to_string(c.duplex) +
                              " C " + std::to_string(c.cache_mbit) + (c.tight_deadlines ? " tight" : " loose");
-    const BoundResult b = bound(s, c.duplex);
+    const BoundResult b = bound(s, c.duplex);  // pairwise cuts on (the default)
+    EXPECT_TRUE(b.pair_cuts_complete) << what;
+    n.pair_cuts += b.pair_cuts;
     EXPECT_TRUE(b.milp_optimal) << what;
     EXPECT_EQ(b.method, "milp") << what;
     EXPECT_GE(b.upper_bound, 0);
     EXPECT_LE(b.upper_bound, s.num_devices());
     if (const auto ev = equal_share_evaluation(s, c.duplex)) {
       EXPECT_LE(ev->served, b.upper_bound) << what;
+      expect_no_cut_pair_served(*ev, b, what + " equal share");
       EXPECT_LE(ev->total_throughput_bits / 1e6, b.throughput_upper_bound_mbit * (1 + 1e-9)) << what;
       ++compared_equal_share;
     }
@@ -196,6 +207,7 @@ Compared compare_on_random_cases(Duplex duplex) {
 // bound with >= 50 equal-share plans and >= 50 solved plans (>= 12 of them by SCA).
 TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenariosFD) {
   const Compared n = compare_on_random_cases(Duplex::FD);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "pair cuts %d\n", n.pair_cuts);
   EXPECT_GE(n.equal_share, 20);
   EXPECT_GE(n.solved, 26);
   EXPECT_GE(n.sca, 6);
@@ -203,6 +215,7 @@ TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenariosFD) {
 
 TEST(Bound, NeverBelowTheEqualShareOrSolvedPlansOnRandomScenariosHD) {
   const Compared n = compare_on_random_cases(Duplex::HD);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "pair cuts %d\n", n.pair_cuts);
   EXPECT_GE(n.equal_share, 20);
   EXPECT_GE(n.solved, 26);
   EXPECT_GE(n.sca, 6);
@@ -220,6 +233,244 @@ Scenario easy_five(double cache_mbit) {
     s.devices.push_back(make_device("d" + std::to_string(k + 1), {x, x - 300}, 20, 2, 12));
   }
   return s;
+}
+
+// Two devices 2 km apart, west (0, 0) and east (2000, 0), 60 Mbit each, both sending only in
+// slots 40 and 41 of 100; the UAV starts and ends at the midpoint (1000, 0), which is also the
+// gateway. The full-band uplink Mbit per slot (P_k 10 dBm, H 100 m, B 20 MHz, delta 0.5 s) at a
+// ground distance d: c(25) = 100.2, c(825) = 29.9, c(1150) = 20.5. Without cuts the relaxation
+// puts the UAV within 25 m of each device (its reach region in slot 40 is a disc of 975 m around
+// the midpoint) and needs only 60 / 100.2 + 60 / 100.2 = 1.2 of the two slots: bound 2.
+// With the cut: west needs a_40 c_w[40] + a_41 c_w[41] >= 60 with shares <= 1, so one of the two
+// slots has c_w >= 30, i.e. the UAV within 825 m of west; one step is 25 m, so in both slots it is
+// within 850 m of west, at least 1150 m from east, and east collects at most 2 * 20.5 = 41 < 60.
+// So no plan serves both: bound 1.
+Scenario two_devices_at_the_ends() {
+  Scenario s = default_scenario(100);
+  s.gateway_m = {1000, 0};
+  s.start_m = {1000, 0};
+  s.end_m = {1000, 0};
+  s.devices.push_back(make_device("west", {0, 0}, 60, 40, 41));
+  s.devices.push_back(make_device("east", {2000, 0}, 60, 40, 41));
+  return s;
+}
+
+TEST(Bound, PairwiseCutProvesThatTwoDevicesAtTheEndsCannotBothBeServed) {
+  const Scenario s = two_devices_at_the_ends();
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    BoundSettings without;
+    without.pair_cuts = false;
+    const BoundResult loose = bound(s, d, without);
+    EXPECT_EQ(loose.upper_bound, 2) << to_string(d);
+    EXPECT_EQ(loose.pair_cuts, 0) << to_string(d);
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.upper_bound, 1) << to_string(d);
+    EXPECT_EQ(b.method, "milp") << to_string(d);
+    EXPECT_EQ(b.pair_cuts, 1) << to_string(d);
+    EXPECT_TRUE(b.pair_cuts_complete) << to_string(d);
+    ASSERT_EQ(b.pair_cut_devices.size(), 1u);
+    EXPECT_EQ(b.pair_cut_devices[0], std::make_pair(0, 1));
+  }
+}
+
+// The same two slots with the devices 300 m either side of the midpoint and 50 Mbit each: the
+// UAV at the midpoint has c(300) = 61.6 Mbit per slot to each, so half of each slot to each
+// device collects 61.6 > 50 Mbit from both. No cut may be proven; a solve serves both, and its
+// certified plan is checked against the cuts too.
+TEST(Bound, PairwiseCutIsNotProvenForAPairThatAPlanServes) {
+  Scenario s = two_devices_at_the_ends();
+  s.devices[0] = make_device("west", {700, 0}, 50, 40, 41);
+  s.devices[1] = make_device("east", {1300, 0}, 50, 40, 41);
+  for (Duplex d : {Duplex::FD, Duplex::HD}) {
+    const BoundResult b = bound(s, d);
+    EXPECT_EQ(b.pair_cuts, 0) << to_string(d);
+    EXPECT_TRUE(b.pair_cuts_complete) << to_string(d);
+    EXPECT_EQ(b.upper_bound, 2) << to_string(d);
+    Settings settings;
+    settings.duplex = d;
+    const SolveResult r = solve(s, settings);
+    ASSERT_TRUE(has_certified_plan(r.status)) << r.message;
+    EXPECT_EQ(r.evaluation.served, 2) << to_string(d);
+    expect_below_bound(s, d, r.plan, b, "two devices 600 m apart");
+  }
+}
+
+// Random drops where pairs do conflict: 5 devices spread along 3 km, short windows (2-3 slots)
+// inside slots 25..45 of 60, 40-70 Mbit each. Every proven cut is checked against the plans of
+// two solves (fixed-trajectory and SCA) and the equal-share plan: none serves both devices of a
+// cut. The seeds are fixed; the counts make sure the check is not vacuous (cuts are proven,
+// and pairs are served).
+Scenario conflicting_drop(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> x(0, 3000), y(0, 200), data(40, 70);
+  std::uniform_int_distribution<int> start(25, 43), length(2, 3);
+  Scenario s = default_scenario(60);
+  s.gateway_m = {1500, 100};
+  s.start_m = {1500, 100};
+  s.end_m = {1500, 100};
+  for (int k = 0; k < 5; ++k) {
+    const int first = start(rng);
+    s.devices.push_back(make_device("d" + std::to_string(k + 1), {x(rng), y(rng)}, data(rng), first,
+                                    first + length(rng) - 1));
+  }
+  return s;
+}
+
+TEST(Bound, NoPlanServesBothDevicesOfAProvenCutOnRandomDrops) {
+  int cuts = 0, served_pairs = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Scenario s = conflicting_drop(seed);
+    const Duplex duplex = seed % 2 ? Duplex::FD : Duplex::HD;
+    const std::string what = "seed " + std::to_string(seed) + " " + to_string(duplex);
+    const BoundResult b = bound(s, duplex);
+    EXPECT_TRUE(b.pair_cuts_complete) << what;
+    cuts += b.pair_cuts;
+    std::vector<Evaluation> evaluations;
+    if (const auto ev = equal_share_evaluation(s, duplex)) evaluations.push_back(*ev);
+    for (Method method : {Method::FixedTrajectory, Method::SCA}) {
+      Settings settings;
+      settings.duplex = duplex;
+      settings.method = method;
+      settings.compute_bound = false;  // independent of the bound it is compared with
+      settings.max_iterations = 8;
+      const SolveResult r = solve(s, settings);
+      ASSERT_TRUE(has_certified_plan(r.status)) << what << ": " << r.message;
+      evaluations.push_back(evaluate(s, r.plan));
+    }
+    for (const Evaluation& ev : evaluations) {
+      ASSERT_TRUE(ev.valid) << what;
+      EXPECT_LE(ev.served, b.upper_bound) << what;
+      expect_no_cut_pair_served(ev, b, what);
+      for (int j = 0; j < 5; ++j)
+        for (int k = j + 1; k < 5; ++k) served_pairs += ev.devices[j].served && ev.devices[k].served;
+    }
+  }
+  EXPECT_GE(cuts, 5);
+  EXPECT_GE(served_pairs, 5);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "cuts %d served pairs %d\n", cuts, served_pairs);
+}
+
+// Plans aimed at breaking a cut: for every proven pair of the random conflicting drops, the UAV
+// flies at full speed to a point on the segment between the two devices (17 points, the
+// devices included), hovers there and flies back in time; in every slot the uplink band goes
+// to j first, in the slots of best rate ratio, until j has S_j (fractional knapsack), the rest
+// to k. The evaluator measures both uplinks; no such plan may collect both devices' data (the
+// cut's claim), and the count makes sure the plans get close (k collects at least half).
+TEST(Bound, NoTrajectoryCollectsBothDevicesOfAProvenCut) {
+  int plans = 0, close = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Scenario s = conflicting_drop(seed);
+    const Duplex d = seed % 2 ? Duplex::FD : Duplex::HD;
+    const BoundResult b = bound(s, d);
+    const double step = s.max_speed_mps * s.slot_s;
+    for (const auto& [j, k] : b.pair_cut_devices) {
+      for (int point = 0; point <= 16; ++point) {
+        for (const auto& [first, second] : {std::make_pair(j, k), std::make_pair(k, j)}) {
+          const Vec2 a = s.devices[first].position_m, c = s.devices[second].position_m;
+          const Vec2 target{a.x + (c.x - a.x) * point / 16.0, a.y + (c.y - a.y) * point / 16.0};
+          const Vec2 from = s.start_m;
+          const double distance = std::hypot(target.x - from.x, target.y - from.y);
+          Plan plan = empty_plan(s, d);
+          for (int n = 1; n <= s.slots; ++n) {
+            // Out at full speed, hover, back at full speed (start = end); each step <= V delta.
+            const double along = std::min({distance, (n - 1) * step, (s.slots - n) * step});
+            const double t = distance > 0 ? along / distance : 0.0;
+            plan.trajectory_m[n - 1] = {from.x + (target.x - from.x) * t, from.y + (target.y - from.y) * t};
+          }
+          // Full-band Mbit per slot of each device at the plan's positions.
+          auto mbit = [&](int device, int n) {
+            const Device& dev = s.devices[device];
+            if (n < dev.start_slot || n > dev.end_slot) return 0.0;
+            const double d2 = squared_link_distance(s.altitude_m, plan.trajectory_m[n - 1], dev.position_m);
+            const double snr = link_snr(std::exp(-kEulerGamma), s.ref_gain, dev.power_w, d2, s.pathloss_exponent, s.noise_w);
+            return link_rate_bps(1.0, s.bandwidth_hz, snr) * s.slot_s / 1e6;
+          };
+          std::vector<std::pair<double, int>> order;
+          for (int n = 1; n <= s.slots; ++n)
+            if (mbit(first, n) > 0) order.push_back({mbit(second, n) / mbit(first, n), n});
+          std::sort(order.begin(), order.end());
+          double need = s.devices[first].data_bits / 1e6;
+          std::vector<double> share(s.slots + 1, 0.0);
+          for (const auto& [ratio, n] : order) {
+            if (need <= 0) break;
+            share[n] = std::min(1.0, need / mbit(first, n));
+            need -= share[n] * mbit(first, n);
+          }
+          for (int n = 1; n <= s.slots; ++n) {
+            DevicePlan& df = plan.devices[first];
+            DevicePlan& ds = plan.devices[second];
+            if (mbit(first, n) > 0 && share[n] > 0) {
+              df.uplink_bandwidth[n - 1] = share[n];
+              df.uplink_power_w[n - 1] = s.devices[first].power_w;
+            }
+            if (mbit(second, n) > 0 && share[n] < 1) {
+              ds.uplink_bandwidth[n - 1] = 1 - share[n];
+              ds.uplink_power_w[n - 1] = s.devices[second].power_w;
+            }
+          }
+          const Evaluation ev = evaluate(s, plan);
+          const bool both = ev.devices[first].uplink_bits >= s.devices[first].data_bits &&
+                            ev.devices[second].uplink_bits >= s.devices[second].data_bits;
+          EXPECT_FALSE(both) << "seed " << seed << " cut " << j << " " << k << " point " << point;
+          ++plans;
+          if (ev.devices[first].uplink_bits >= s.devices[first].data_bits * (1 - 1e-9) &&
+              ev.devices[second].uplink_bits >= 0.5 * s.devices[second].data_bits)
+            ++close;
+        }
+      }
+    }
+  }
+  EXPECT_GE(plans, 100);
+  EXPECT_GE(close, 5);
+  if (std::getenv("UAVRELAY_TEST_TIMES")) std::fprintf(stderr, "plans %d close %d\n", plans, close);
+}
+
+// More speed, device power, slots, cache or a longer window never lower the bound with its cuts,
+// and never prove a cut the base drop did not (docs/BOUND.md: the programme only loosens).
+TEST(Bound, PairwiseCutsOnlyDisappearWithMoreResources) {
+  int base_cuts = 0, compared = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Scenario base = conflicting_drop(seed);
+    const Duplex d = seed % 2 ? Duplex::FD : Duplex::HD;
+    const BoundResult b0 = bound(base, d);
+    base_cuts += b0.pair_cuts;
+    auto expect_looser = [&](const Scenario& more, const char* what) {
+      const BoundResult b1 = bound(more, d);
+      EXPECT_GE(b1.upper_bound, b0.upper_bound) << what << " seed " << seed;
+      // A device the base drop excludes may become servable, and then be cut from others: the
+      // cuts are compared only when the preprocessing excludes the same devices (it only
+      // excludes fewer with more resources, so the same number means the same devices).
+      if (b1.excluded_devices != b0.excluded_devices) return;
+      ++compared;
+      for (const auto& pair : b1.pair_cut_devices)
+        EXPECT_NE(std::find(b0.pair_cut_devices.begin(), b0.pair_cut_devices.end(), pair), b0.pair_cut_devices.end())
+            << what << " seed " << seed << ": new cut " << pair.first << " " << pair.second;
+    };
+    Scenario more = base;
+    more.max_speed_mps *= 1.5;
+    expect_looser(more, "V x1.5");
+    more = base;
+    for (Device& dev : more.devices) dev.power_w *= 4;
+    expect_looser(more, "P_k x4");
+    more = base;
+    more.slots += 10;
+    expect_looser(more, "N + 10");
+    more = base;
+    more.cache_bits *= 2;
+    expect_looser(more, "cache x2");
+    more = base;
+    for (Device& dev : more.devices) dev.start_slot -= 1;  // a longer uplink window
+    expect_looser(more, "s_k - 1");
+  }
+  EXPECT_GE(base_cuts, 5);
+  EXPECT_GE(compared, 30);  // of the 60 variants
+  // The two devices at the ends: at 100 times the speed the UAV crosses the 2 km in one slot, so
+  // it can be above each device in one of the two slots, and no cut is proven.
+  Scenario fast = two_devices_at_the_ends();
+  fast.max_speed_mps *= 100;
+  const BoundResult b = bound(fast, Duplex::FD);
+  EXPECT_EQ(b.pair_cuts, 0);
+  EXPECT_EQ(b.upper_bound, 2);
 }
 
 TEST(Bound, DeviceThatCannotBeReachedInTimeIsExcluded) {

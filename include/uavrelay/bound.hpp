@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "uavrelay/plan.hpp"
 #include "uavrelay/scenario.hpp"
@@ -19,6 +21,8 @@ struct BoundSettings {
   // Also solve the throughput LP (throughput_upper_bound_mbit); false leaves it at the
   // simple bound sum_k S_k capped by what each device's link could carry.
   bool throughput = true;
+  // Add the proven pairwise cuts z_j + z_k <= 1 to the MILP (docs/BOUND.md, "Pairwise cuts").
+  bool pair_cuts = true;
 };
 
 struct BoundResult {
@@ -40,6 +44,12 @@ struct BoundResult {
   // Devices the bound's preprocessing excludes (no window, rate threshold out of reach,
   // S_k more than the reachable links or the cache can carry).
   int excluded_devices = 0;
+  // Pairwise cuts z_j + z_k <= 1 proven and added to the MILP, and whether every pair of
+  // servable devices was examined (false: their time share ran out, or no MILP was built).
+  int pair_cuts = 0;
+  bool pair_cuts_complete = false;
+  // The device index pairs (j < k, 0-based) of those cuts: no plan serves both.
+  std::vector<std::pair<int, int>> pair_cut_devices;
   double seconds = 0;  // wall clock of the whole bound
   // Ctrl-C (SIGINT) arrived while the bound ran: it stopped early with a weaker but valid
   // bound, and the signal was passed on to the handler in place before (docs/BOUND.md).

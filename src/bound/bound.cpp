@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bound/coupled_bound.hpp"
+#include "bound/pair_cuts.hpp"
 #include "bound/reach.hpp"
 #include "evaluate/tolerance.hpp"
 #include <functional>
@@ -436,8 +437,52 @@ BoundResult trivial_bound(const Scenario& s, Duplex duplex) {
   return result;
 }
 
-// max-served: the MILP (ingredients 1-6), or the knapsack when it cannot be built or solved in
-// time. Fills upper_bound, method, milp_optimal.
+// The pairwise cuts' share of the time left when they start: the MILP keeps the rest.
+constexpr double kPairCutTimeShare = 0.25;
+// The grid of the pairwise programme: 256 cells across the devices' spread. It depends on the
+// device positions only, so that more speed, slots, power or longer windows can only loosen the
+// programme (docs/BOUND.md, "Pairwise cuts": the bound stays monotone).
+constexpr double kCellsAcrossDevices = 256;
+
+// Pairwise cuts z_j + z_k <= 1 (docs/BOUND.md, "Pairwise cuts") for every pair of servable
+// devices that no trajectory lets the UAV collect both from. Each cut is valid alone, so when
+// their time share runs out the cuts proven so far are kept (pair_cuts_complete false).
+void add_pair_cuts(BitsModel& m, const Capacities& c, const Scenario& s, const Deadline& deadline,
+                   BoundResult& result) {
+  std::vector<int> index;
+  std::vector<bound_detail::PairCutDevice> devices;
+  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
+  for (int k = 0; k < c.num_devices; ++k) {
+    if (!c.servable[k] || m.served[k] < 0) continue;
+    const Device& dev = s.devices[k];
+    index.push_back(k);
+    devices.push_back({dev.position_m, c.windows[k].uplink_first, c.windows[k].uplink_last, c.needed_mbit[k],
+                       dev.power_w * (1 + kTolerance)});
+    min_x = std::min(min_x, dev.position_m.x);
+    max_x = std::max(max_x, dev.position_m.x);
+    min_y = std::min(min_y, dev.position_m.y);
+    max_y = std::max(max_y, dev.position_m.y);
+  }
+  if (devices.size() < 2) {
+    result.pair_cuts_complete = true;
+    return;
+  }
+  const double cell_m = std::max(std::hypot(max_x - min_x, max_y - min_y) / kCellsAcrossDevices, 1e-3);
+  const Deadline cut_deadline(Clock::now(), kPairCutTimeShare * deadline.left_s());
+  const bound_detail::PairCutProver prover(s, devices, kTolerance, cell_m);
+  const int n = static_cast<int>(devices.size());
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (cut_deadline.passed() || deadline.passed()) return;
+      if (!prover.conflict(a, b)) continue;
+      m.lp.add_row({{m.served[index[a]], 1.0}, {m.served[index[b]], 1.0}}, -kInf, 1);
+      ++result.pair_cuts;
+      result.pair_cut_devices.push_back({index[a], index[b]});
+    }
+  }
+  result.pair_cuts_complete = true;
+}
+
 // The MILP (R) of docs/BOUND.md over the servable devices: ingredients 1-5 and the served
 // indicators z_k (binary, objective -z_k), each served device with its whole S_k up and down.
 BitsModel served_model(const Capacities& c, bool threshold, const Deadline& deadline) {
@@ -466,8 +511,10 @@ BitsModel served_model(const Capacities& c, bool threshold, const Deadline& dead
   return m;
 }
 
-void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, const Deadline& deadline,
-                  BoundResult& result) {
+// max-served: the MILP (ingredients 1-6), or the knapsack when it cannot be built or solved in
+// time. Fills upper_bound, method, milp_optimal.
+void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, const BoundSettings& settings,
+                  const Deadline& deadline, BoundResult& result) {
   const int knapsack = knapsack_bound(c, duplex);
   result.upper_bound = knapsack;
   result.method = "knapsack";
@@ -481,7 +528,9 @@ void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, 
   const double nonzeros = estimated_nonzeros(c, c.servable, true, threshold);
   if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return;
   try {
-    const BitsModel m = served_model(c, threshold, deadline);
+    BitsModel m = served_model(c, threshold, deadline);
+    if (settings.pair_cuts) add_pair_cuts(m, c, scenario, deadline, result);
+    check(deadline);
     const auto outcome = m.lp.minimize(deadline.left_s(), /*integer_objective=*/true);
     if (!outcome.usable_bound) return;
     // The served count is a whole number: the floor of CBC's best bound (a little loosened
@@ -544,7 +593,7 @@ BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& 
     result.throughput_method = "simple";
     const bool levels_ready = c.power_levels_w.size() < 2 || !c.worst_ratio_servable.empty();
     if (levels_ready) {
-      served_bound(c, scenario, duplex, deadline, result);
+      served_bound(c, scenario, duplex, settings, deadline, result);
       if (settings.throughput) throughput_bound(c, deadline, result);
     } else {
       result.upper_bound = knapsack_bound(c, duplex);
@@ -560,7 +609,8 @@ BoundResult bound(const Scenario& scenario, Duplex duplex, const BoundSettings& 
 
 namespace bound_internal {
 
-CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex duplex, double time_limit_s) {
+CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex duplex, double time_limit_s,
+                                  bool pair_cuts) {
   const auto started = Clock::now();
   const lp::InterruptScope interrupt_scope;
   const Deadline deadline(started, time_limit_s);
@@ -582,7 +632,10 @@ CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex d
       const bool threshold = s.rate_threshold_bps > 0;
       nonzeros += estimated_nonzeros(c, c.servable, true, threshold);
       if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return result;
-      const BitsModel m = served_model(c, threshold, deadline);
+      BitsModel m = served_model(c, threshold, deadline);
+      // The pairs this UAV cannot serve together (valid per UAV: z_j^m + z_k^m <= 1).
+      BoundResult cuts_of_this_uav;
+      if (pair_cuts) add_pair_cuts(m, c, s, deadline, cuts_of_this_uav);
       const int offset = coupled.append(m.lp);
       for (int k = 0; k < K; ++k)
         if (m.served[k] >= 0) indicators[k].push_back({offset + m.served[k], 1.0});

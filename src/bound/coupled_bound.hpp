@@ -18,7 +18,9 @@ struct CoupledBound {
 
 // max sum_{k,m} z_k^m over the relaxation (R) of each scenario of `per_uav` (UAV m alone over
 // every device, uav_subscenario), with sum_m z_k^m <= 1 for every device k; every scenario
-// has the same devices in the same order. Within `time_limit_s` of wall clock; Ctrl-C stops it.
-CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex duplex, double time_limit_s);
+// has the same devices in the same order; with `pair_cuts`, each UAV's proven pairwise cuts
+// (docs/BOUND.md) on its own indicators. Within `time_limit_s` of wall clock; Ctrl-C stops it.
+CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex duplex, double time_limit_s,
+                                  bool pair_cuts);
 
 }  // namespace uavrelay::bound_internal

@@ -210,12 +210,12 @@ FleetBoundResult sum_of_uav_bounds(const FleetScenario& fleet, Duplex duplex, co
 }
 
 // The coupled MILP (RF) within `time_limit_s`, into `result` where it is tighter (M > 1).
-void tighten_with_coupled_bound(const FleetScenario& fleet, Duplex duplex, double time_limit_s,
+void tighten_with_coupled_bound(const FleetScenario& fleet, Duplex duplex, double time_limit_s, bool pair_cuts,
                                 FleetBoundResult& result) {
   if (fleet.num_uavs() < 2 || !(time_limit_s > 0)) return;
   std::vector<Scenario> alone;
   for (int m = 0; m < fleet.num_uavs(); ++m) alone.push_back(uav_subscenario(fleet, m, all_devices(fleet)));
-  const bound_internal::CoupledBound coupled = bound_internal::coupled_served_bound(alone, duplex, time_limit_s);
+  const bound_internal::CoupledBound coupled = bound_internal::coupled_served_bound(alone, duplex, time_limit_s, pair_cuts);
   result.coupled_upper_bound = coupled.upper_bound;
   result.seconds += coupled.seconds;
   if (coupled.upper_bound >= 0 && coupled.upper_bound < result.upper_bound) {
@@ -234,7 +234,8 @@ FleetBoundResult fleet_bound(const FleetScenario& fleet, Duplex duplex, const Bo
   BoundSettings sums = settings;
   if (coupled) sums.time_limit_s = settings.time_limit_s / 2;
   FleetBoundResult result = sum_of_uav_bounds(fleet, duplex, sums);
-  if (coupled) tighten_with_coupled_bound(fleet, duplex, settings.time_limit_s - result.seconds, result);
+  if (coupled)
+    tighten_with_coupled_bound(fleet, duplex, settings.time_limit_s - result.seconds, settings.pair_cuts, result);
   return result;
 }
 
@@ -265,7 +266,7 @@ void add_coupled_fleet_bound(const FleetScenario& fleet, const Settings& setting
                              FleetBoundResult& fleet_upper, FleetSolveResult& result) {
   double budget_s = fleet_bound_share(settings).time_limit_s - fleet_upper.seconds;
   if (settings.time_limit_s > 0) budget_s = std::min(budget_s, time_left_s);
-  tighten_with_coupled_bound(fleet, settings.duplex, budget_s, fleet_upper);
+  tighten_with_coupled_bound(fleet, settings.duplex, budget_s, fleet_bound_share(settings).pair_cuts, fleet_upper);
   result.upper_bound = fleet_upper.upper_bound;
   result.bound_s = fleet_upper.seconds;
 }
