@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evaluate_fixtures.hpp"
+#include "fleet_fixtures.hpp"
 #include "test_support.hpp"
 #include "uavrelay/fleet.hpp"
 
@@ -39,13 +40,7 @@ std::string problems_text(const InputError& error) {
 FleetScenario two_hovering_uavs() {
   Scenario s = unit_rate_scenario(6);
   s.devices = {unit_device("d1", 2.0, 1, 2), unit_device("d2", 2.0, 1, 2), unit_device("d3", 2.0, 1, 4)};
-  FleetScenario fleet = fleet_from_scenario(s);
-  fleet.single_form = false;
-  FleetUav second = fleet.uavs[0];
-  second.id = "u2";
-  second.start_m = second.end_m = {20, 0};
-  fleet.uavs.push_back(second);
-  return fleet;
+  return testing::with_second_uav_hovering_20m_away(s);
 }
 
 bool has_violation(const FleetEvaluation& e, const std::string& constraint, const std::string& uav) {

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-#include "evaluate_fixtures.hpp"
+#include "fleet_fixtures.hpp"
 #include "test_support.hpp"
 #include "uavrelay/fleet.hpp"
 
@@ -151,12 +151,7 @@ TEST(FleetBound, CoupledBoundCountsADeviceOnceWhereTheSumCountsItForEveryUav) {
   s.devices = {make_device("a", {10, 0}, 2.0, 1, 4, testing::kUnitDevicePowerDbm),
                make_device("b", {50000, 0}, 2.0, 1, 4, testing::kUnitDevicePowerDbm),
                make_device("c", {0, 50000}, 2.0, 1, 4, testing::kUnitDevicePowerDbm)};
-  FleetScenario fleet = fleet_from_scenario(s);
-  fleet.single_form = false;
-  FleetUav second = fleet.uavs[0];
-  second.id = "u2";
-  second.start_m = second.end_m = {20, 0};
-  fleet.uavs.push_back(second);
+  const FleetScenario fleet = testing::with_second_uav_hovering_20m_away(s);
   for (Duplex duplex : {Duplex::FD, Duplex::HD}) {
     const FleetBoundResult b = fleet_bound(fleet, duplex);
     ASSERT_EQ(b.per_uav.size(), 2u);
