@@ -221,6 +221,52 @@ TEST(InteriorPoint, RowsNotFiniteAtTheStartIsAnEvaluationFailure) {
   EXPECT_EQ(r.lower_bound_multipliers[0], 0.0);
 }
 
+// The disc program with bounds 0 <= x, y <= 2 and the cost (-1, -w): its optimum is
+// (1, w) / sqrt(1 + w^2), inside the box, with the row multiplier sqrt(1 + w^2) / 2.
+LambdaProgram tilted_disc(double w) {
+  LambdaProgram p = disc_program();
+  p.s.cost = {-1, -w};
+  p.s.x_lower = {0, 0};
+  p.s.x_upper = {2, 2};
+  return p;
+}
+
+// A warm start from the solution of a nearby program (what the SCA hands the next subproblem)
+// reaches the new optimum in fewer Newton steps than the cold start from the same point.
+TEST(InteriorPoint, WarmStartFromANearbySolutionTakesFewerSteps) {
+  const IpmResult before = solve(tilted_disc(1.0), {0.5, 0.5}, IpmSettings{});
+  ASSERT_EQ(before.status, IpmStatus::Solved) << before.message;
+  const LambdaProgram next = tilted_disc(1.1);
+  const IpmWarmStart warm{before.row_multipliers, before.lower_bound_multipliers, before.upper_bound_multipliers};
+  const IpmResult cold = solve(next, before.x, IpmSettings{});
+  const IpmResult warmed = solve(next, before.x, IpmSettings{}, &warm);
+  ASSERT_EQ(cold.status, IpmStatus::Solved) << cold.message;
+  ASSERT_EQ(warmed.status, IpmStatus::Solved) << warmed.message;
+  const double norm = std::sqrt(1 + 1.1 * 1.1);
+  // Tolerance 1e-6: both stop at scaled residuals and complementarity of 1e-8.
+  EXPECT_NEAR(warmed.x[0], 1 / norm, 1e-6);
+  EXPECT_NEAR(warmed.x[1], 1.1 / norm, 1e-6);
+  EXPECT_NEAR(warmed.row_multipliers[0], norm / 2, 1e-5);
+  EXPECT_LT(warmed.iterations, cold.iterations);
+}
+
+// Multipliers of another program's size are no warm start: the solve is the cold one, step for
+// step; non-finite multipliers count as zero and the solve still converges.
+TEST(InteriorPoint, AWarmStartThatDoesNotFitIsIgnored) {
+  const LambdaProgram p = tilted_disc(1.0);
+  const IpmResult cold = solve(p, {0.5, 0.5}, IpmSettings{});
+  const IpmWarmStart other_size{{1.0, 2.0}, {0.0, 0.0}, {0.0, 0.0}};
+  const IpmResult ignored = solve(p, {0.5, 0.5}, IpmSettings{}, &other_size);
+  ASSERT_EQ(ignored.status, IpmStatus::Solved) << ignored.message;
+  EXPECT_EQ(ignored.iterations, cold.iterations);
+  EXPECT_EQ(ignored.x, cold.x);
+  const double nan = std::nan("");
+  const IpmWarmStart not_finite{{nan}, {nan, 1.0}, {nan, nan}};
+  const IpmResult from_nan = solve(p, {0.5, 0.5}, IpmSettings{}, &not_finite);
+  ASSERT_EQ(from_nan.status, IpmStatus::Solved) << from_nan.message;
+  EXPECT_NEAR(from_nan.objective, -std::sqrt(2.0), 1e-6);
+}
+
 // A random quasi-definite matrix [[A, B^T], [B, -C]] (A, C diagonally dominant positive):
 // the factor solves it to rounding, and A x recomputes the right-hand side.
 TEST(QuasiDefiniteLdl, SolvesARandomQuasiDefiniteSystem) {

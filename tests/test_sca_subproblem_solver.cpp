@@ -87,9 +87,11 @@ TEST(SubproblemSolver, SettingsAreTranslatedIntoEachBackendsOptions) {
   s.ipopt_mu_strategy = "adaptive";
   s.ipopt_bound_push = 0.25;
   s.warm_start = true;
+  s.ipm_warm_mu = 2e-5;
   const ipm::IpmSettings ipm = interior_point_settings(s);
   EXPECT_EQ(ipm.tolerance, 3e-9);
   EXPECT_EQ(ipm.max_iterations, 17);
+  EXPECT_EQ(ipm.warm_mu, 2e-5);
   const IpoptOptions ipopt = ipopt_options(s);
   EXPECT_EQ(ipopt.tolerance, 2e-6);
   EXPECT_EQ(ipopt.max_iterations, 33);
@@ -111,6 +113,42 @@ TEST(SubproblemSolver, InteriorPointBackendSolvesAndIpoptBackendAgrees) {
   ASSERT_TRUE(ref.usable()) << ref.status;
   // Both stop at a relative tolerance of about 1e-7..1e-8 on an objective of order 1.
   EXPECT_NEAR(ours.objective, ref.objective, 1e-5 * std::max(1.0, std::abs(ref.objective)));
+}
+
+// The interior-point warm start: the subproblem solved again from its own solution's
+// multipliers takes fewer Newton steps to the same optimum; without ipm_warm_start, or with
+// multipliers of another size, the request's warm point is not used; a warm solve that fails
+// is repeated cold and the steps of both count.
+TEST(SubproblemSolver, TheInteriorPointWarmStartIsUsedWhenAskedAndFallsBackCold) {
+  Fixture f;
+  const ConvexSubproblem sub(f.problem, f.spec, equal_shares(f.problem, f.scenario));
+  Settings settings;
+  const ipm::IpmSettings ipm = interior_point_settings(settings);
+  SubproblemRequest request(sub);
+  const SubproblemSolution cold = InteriorPointMethod(ipm).solve(request, Budget{});
+  ASSERT_TRUE(cold.usable()) << cold.status;
+  request.warm = &cold.solution;
+  const SubproblemSolution warm = InteriorPointMethod(ipm, 0, true).solve(request, Budget{});
+  ASSERT_TRUE(warm.usable()) << warm.status;
+  EXPECT_LT(warm.iterations, cold.iterations);
+  // Both stop at a relative tolerance of about 1e-8 on an objective of order 1.
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * std::max(1.0, std::abs(cold.objective)));
+  EXPECT_EQ(InteriorPointMethod(ipm).solve(request, Budget{}).iterations, cold.iterations);
+  PrimalDual other_size = cold.solution;
+  other_size.constraint_multipliers.pop_back();
+  request.warm = &other_size;
+  EXPECT_EQ(InteriorPointMethod(ipm, 0, true).solve(request, Budget{}).iterations, cold.iterations);
+  // Three steps are too few for any start: the warm attempt, then the cold one and its retry.
+  ipm::IpmSettings short_ipm = ipm;
+  short_ipm.max_iterations = 3;
+  short_ipm.acceptable_tolerance = 1e-30;
+  request.warm = nullptr;
+  const SubproblemSolution cold_short = InteriorPointMethod(short_ipm).solve(request, Budget{});
+  request.warm = &cold.solution;
+  const SubproblemSolution warm_short = InteriorPointMethod(short_ipm, 0, true).solve(request, Budget{});
+  ASSERT_FALSE(warm_short.usable());
+  EXPECT_EQ(warm_short.iterations, 3 + cold_short.iterations);
+  EXPECT_EQ(warm_short.status, cold_short.status);
 }
 
 TEST(SubproblemSolver, AFeasibleStopGoesToIpoptOnlyWhenBelowItsExpansionPoint) {

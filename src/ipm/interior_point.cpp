@@ -360,9 +360,10 @@ void InteriorPoint::fill_result(IpmResult& result) const {
 
 }  // namespace detail
 
-IpmResult solve(const ConvexProgram& program, const std::vector<double>& x0, const IpmSettings& settings) {
+IpmResult solve(const ConvexProgram& program, const std::vector<double>& x0, const IpmSettings& settings,
+                const IpmWarmStart* warm) {
   detail::InteriorPoint solver(program, settings);
-  return solver.run(x0);
+  return solver.run(x0, warm);
 }
 
 }  // namespace uavrelay::ipm

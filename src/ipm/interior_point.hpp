@@ -64,6 +64,17 @@ struct IpmSettings {
   double barrier_accuracy = 10;
   // Solved to an acceptable level: after a failure, a point within these is returned as solved.
   double acceptable_tolerance = 1e-6;
+  // A warm start (solve() with an IpmWarmStart): the barrier starts at warm_mu, the point is
+  // pushed as a cold start's, and every complementarity product is moved into
+  // [warm_mu / warm_centrality, warm_mu warm_centrality].
+  double warm_mu = 1e-4;
+  double warm_centrality = 10;
+};
+
+// The multipliers of a nearby program's solution (the previous SCA subproblem's), in the sign
+// convention of IpmResult; sizes must match the program (anything else is ignored).
+struct IpmWarmStart {
+  std::vector<double> row_multipliers, lower_bound_multipliers, upper_bound_multipliers;
 };
 
 enum class IpmStatus { Solved, SolvedAcceptable, IterationLimit, TimeLimit, Interrupted, Infeasible, Unbounded, NumericalFailure, EvaluationFailure };
@@ -100,7 +111,9 @@ struct IpmResult {
 };
 
 // Solves from x0 (clipped and pushed inside the bounds). Never throws for a numerical reason;
-// the status says what happened.
-IpmResult solve(const ConvexProgram& program, const std::vector<double>& x0, const IpmSettings& settings);
+// the status says what happened. With `warm`, the multipliers start from warm's (shifted into
+// the interior) and the barrier from settings.warm_mu instead of the centred cold start.
+IpmResult solve(const ConvexProgram& program, const std::vector<double>& x0, const IpmSettings& settings,
+                const IpmWarmStart* warm = nullptr);
 
 }  // namespace uavrelay::ipm

@@ -6,7 +6,10 @@ namespace uavrelay::ipm::detail {
 
 // ---- Initialize: the start point, the row scaling, the symbolic analysis ----
 
-const char* InteriorPoint::initialize(const std::vector<double>& x0) {
+const char* InteriorPoint::initialize(const std::vector<double>& x0, const IpmWarmStart* warm) {
+  warm_ = warm != nullptr && static_cast<int>(warm->row_multipliers.size()) == shape_.num_rows &&
+          static_cast<int>(warm->lower_bound_multipliers.size()) == shape_.num_variables &&
+          static_cast<int>(warm->upper_bound_multipliers.size()) == shape_.num_variables;
   classify(x0);
   g_.assign(shape_.num_rows, 0.0);
   jac_.assign(shape_.jacobian_rows.size(), 0.0);
@@ -47,12 +50,39 @@ const char* InteriorPoint::initialize(const std::vector<double>& x0) {
     if (has_lower_[f]) zl_[f] = mu0 / slack_l_[f];
     if (has_upper_[f]) zu_[f] = mu0 / slack_u_[f];
   }
+  if (warm_) warm_multipliers(*warm);
   if (!evaluate(true)) return "the derivatives are not finite at the start";
   residuals();
   cs_.assign(mi_, 0.0);
   cl_.assign(nf_, 0.0);
   cu_.assign(nf_, 0.0);
   return nullptr;
+}
+
+// A warm start (a shifted start, as interior-point warm starts commonly are): the multipliers
+// of the nearby solution, in this program's scaling, with every complementarity pair moved to
+// within a factor warm_centrality of warm_mu. A row that was active (a large
+// multiplier) gets the slack warm_mu / y rather than the push, so that its product is warm_mu
+// without losing the multiplier; an inactive row keeps its slack and gets y = warm_mu / s.
+void InteriorPoint::warm_multipliers(const IpmWarmStart& warm) {
+  const double mu = settings_.warm_mu, band = settings_.warm_centrality, push = settings_.bound_push;
+  auto centred = [&](double v, double slack) { return std::clamp(v, mu / (band * slack), band * mu / slack); };
+  for (int i = 0; i < mi_; ++i) {
+    const double lambda = warm.row_multipliers[ineq_[i].row];
+    const double yw = std::isfinite(lambda) ? std::max(0.0, ineq_[i].sign * lambda) * cost_scale_ / ineq_[i].scale : 0.0;
+    s_[i] = std::max(-h_[i], yw > 0 ? std::min(push, mu / yw) : push);
+    y_[i] = centred(yw, s_[i]);
+  }
+  for (int e = 0; e < me_; ++e) {
+    const double lambda = warm.row_multipliers[eq_[e].row];
+    w_[e] = std::isfinite(lambda) ? lambda * cost_scale_ / eq_[e].scale : 0.0;
+  }
+  for (int f = 0; f < nf_; ++f) {
+    const int j = var_of_free_[f];
+    const double lo = warm.lower_bound_multipliers[j], up = warm.upper_bound_multipliers[j];
+    if (has_lower_[f]) zl_[f] = centred(std::isfinite(lo) ? std::max(0.0, lo) * cost_scale_ : 0.0, slack_l_[f]);
+    if (has_upper_[f]) zu_[f] = centred(std::isfinite(up) ? std::max(0.0, up) * cost_scale_ : 0.0, slack_u_[f]);
+  }
 }
 
 // ---- Termination: converged, a limit, or diverging ----
@@ -265,11 +295,11 @@ void InteriorPoint::take_dual_step(double ap, double ad) {
 // ---- The method: initialize; per step, test termination, factor the Newton system, find the
 // direction (barrier update), the step lengths, and step ----
 
-IpmResult InteriorPoint::run(const std::vector<double>& x0) {
+IpmResult InteriorPoint::run(const std::vector<double>& x0, const IpmWarmStart* warm) {
   const auto started = Clock::now();
   IpmResult result;
   started_ = started;
-  if (const char* failure = initialize(x0)) {
+  if (const char* failure = initialize(x0, warm)) {
     result.status = !stopped_ ? IpmStatus::EvaluationFailure : stop_requested() ? IpmStatus::Interrupted : IpmStatus::TimeLimit;
     result.message = failure;
     fill_result(result);
@@ -277,7 +307,7 @@ IpmResult InteriorPoint::run(const std::vector<double>& x0) {
   }
   Loop loop;
   loop.regularization = settings_.regularization;
-  loop.barrier = settings_.initial_mu;
+  loop.barrier = warm_ ? settings_.warm_mu : settings_.initial_mu;
   last_regularization_ = loop.regularization;
   result.status = IpmStatus::IterationLimit;
   auto step_started = Clock::now();

@@ -37,7 +37,7 @@ class InteriorPoint {
     ldl_.set_stop_check([this] { return must_stop(); });
   }
 
-  IpmResult run(const std::vector<double>& x0);
+  IpmResult run(const std::vector<double>& x0, const IpmWarmStart* warm);
 
  private:
   struct Inequality { int row; double sign, bound, scale; };
@@ -72,7 +72,9 @@ class InteriorPoint {
     double slowest_step = 0;    // seconds
     int stalled = 0;            // steps in a row of length ~0
   };
-  const char* initialize(const std::vector<double>& x0);  // nullptr, or why the start failed
+  const char* initialize(const std::vector<double>& x0, const IpmWarmStart* warm);  // nullptr, or why the start failed
+  // The warm start's slacks and multipliers (h_, slack_l_, slack_u_ evaluated).
+  void warm_multipliers(const IpmWarmStart& warm);
   bool terminated(int it, const IpmIteration& rec, double elapsed_s, const Loop& loop, IpmResult& result) const;
   double predictor_corrector_direction(double mu, double& barrier);
   void update_barrier(double& barrier) const;
@@ -110,6 +112,7 @@ class InteriorPoint {
   double evaluate_s_ = 0, factor_s_ = 0, analyze_s_ = 0;
   Clock::time_point started_ = Clock::now();
   bool stopped_ = false;  // a stage ended early by must_stop()
+  bool warm_ = false;     // started from an IpmWarmStart
 };
 
 }  // namespace uavrelay::ipm::detail

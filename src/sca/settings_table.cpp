@@ -237,6 +237,9 @@ const std::vector<Record>& settings_records() {
            "interior-point scaled primal, dual and complementarity tolerance"),
       integer("ipm_max_iterations", &Settings::ipm_max_iterations, at_least(1), "Newton steps per subproblem, at most"),
       integer("ipm_print_level", &Settings::ipm_print_level, closed(0, 1), "1 prints every Newton step to stderr"),
+      flag("ipm_warm_start", &Settings::ipm_warm_start,
+           "start each interior-point subproblem from the previous one's multipliers"),
+      real("ipm_warm_mu", &Settings::ipm_warm_mu, open_range(0, 1), "initial barrier parameter of a warm start"),
       integer("ipopt_fallback_max_variables", &Settings::ipopt_fallback_max_variables, at_least(0, "(0 = never)"),
               "a subproblem the interior-point method cannot solve goes to Ipopt only up to this size"),
       // ---- the upper bound ----

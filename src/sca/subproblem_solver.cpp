@@ -18,6 +18,7 @@ ipm::IpmSettings interior_point_settings(const Settings& settings) {
   ipm::IpmSettings s;
   s.tolerance = settings.ipm_tolerance;
   s.max_iterations = settings.ipm_max_iterations;
+  s.warm_mu = settings.ipm_warm_mu;
   return s;
 }
 
@@ -52,17 +53,41 @@ SubproblemSolution InteriorPointMethod::solve(const SubproblemRequest& request, 
   ipm::IpmSettings settings = settings_;
   settings.time_limit_s = budget.leaf_time_limit();
   settings.stop = budget.stop_flag();
-  return solve(request.subproblem, settings);
+  return solve(request.subproblem, settings, warm_start_ ? request.warm : nullptr);
 }
 
-SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const ipm::IpmSettings& given) const {
+SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const ipm::IpmSettings& given,
+                                              const PrimalDual* warm) const {
   try {
     const Stopwatch watch;
     const SubproblemProgram program(sub);
     // The program's structure takes seconds at K 5,000: it counts against the limit.
     ipm::IpmSettings settings = given;
     if (settings.time_limit_s > 0) settings.time_limit_s = std::max(time_share::kLeafMin_s, settings.time_limit_s - watch.seconds());
-    ipm::IpmResult r = ipm::solve(program, sub.starting_point(), settings);
+    ipm::IpmResult r;
+    int warm_iterations = 0;
+    std::string warm_status;
+    const bool warm_fits = warm != nullptr && static_cast<int>(warm->constraint_multipliers.size()) == sub.num_constraints() &&
+                           static_cast<int>(warm->bound_lower_multipliers.size()) == sub.num_variables() &&
+                           static_cast<int>(warm->bound_upper_multipliers.size()) == sub.num_variables();
+    if (warm_fits) {
+      // The expansion point moved little: the previous multipliers and a small barrier. What
+      // it does not solve is solved cold (the steps of both count).
+      const ipm::IpmWarmStart start{warm->constraint_multipliers, warm->bound_lower_multipliers,
+                                    warm->bound_upper_multipliers};
+      r = ipm::solve(program, sub.starting_point(), settings, &start);
+      if (print_level_ > 0) print_ipm_report(program, sub, r);
+      const bool done = r.status == ipm::IpmStatus::Solved || r.status == ipm::IpmStatus::SolvedAcceptable ||
+                        r.status == ipm::IpmStatus::TimeLimit || r.status == ipm::IpmStatus::Interrupted;
+      if (done) {
+        r.message += " (warm start)";
+        return ipm_solution(sub, r, false);
+      }
+      warm_iterations = r.iterations;
+      warm_status = ipm::to_string(r.status);
+      if (settings.time_limit_s > 0) settings.time_limit_s = std::max(time_share::kLeafMin_s, settings.time_limit_s - r.seconds);
+    }
+    r = ipm::solve(program, sub.starting_point(), settings);
     bool retried = false;
     // The fast path failed (but not on time): the merit-function line search and a linear
     // barrier decrease are slower but do not oscillate along the nearly flat directions of
@@ -79,6 +104,10 @@ SubproblemSolution InteriorPointMethod::solve(const ConvexSubproblem& sub, const
       r.iterations += first_iterations;
       r.message += " (retry with line search; first: " + first + ")";
       retried = true;
+    }
+    if (warm_fits) {
+      r.iterations += warm_iterations;
+      r.message += " (after a warm start: " + warm_status + ")";
     }
     if (print_level_ > 0) print_ipm_report(program, sub, r);
     return ipm_solution(sub, r, retried);
@@ -158,7 +187,7 @@ SubproblemSolution IpoptWithRetries::retry(SubproblemSolution solution, const Su
 // ---- The interior-point method, then Ipopt ----
 
 InteriorPointThenIpopt::InteriorPointThenIpopt(const Settings& settings)
-    : interior_point_(interior_point_settings(settings), settings.ipm_print_level),
+    : interior_point_(interior_point_settings(settings), settings.ipm_print_level, settings.ipm_warm_start),
       ipopt_(ipopt_options(settings)),
       ipopt_max_variables_(settings.ipopt_fallback_max_variables) {}
 

@@ -20,7 +20,8 @@ namespace uavrelay::sca {
 struct SubproblemRequest {
   explicit SubproblemRequest(const ConvexSubproblem& problem) : subproblem(problem) {}
   const ConvexSubproblem& subproblem;
-  // The previous subproblem's primal-dual solution, or nullptr (Ipopt's warm start only).
+  // The previous subproblem's primal-dual solution, or nullptr (the multipliers of the
+  // interior-point warm start, Ipopt's warm start).
   const PrimalDual* warm = nullptr;
   // Max-throughput: a feasible interior-point stop whose true objective is below that of the
   // expansion point is re-solved by Ipopt (Settings::rescue_worse_stops). `worse_than_expansion`
@@ -54,15 +55,18 @@ IpoptOptions ipopt_options(const Settings& settings);
 // and a linear barrier decrease. print_level 1 prints its history to stderr.
 class InteriorPointMethod : public SubproblemSolver {
  public:
-  explicit InteriorPointMethod(ipm::IpmSettings settings, int print_level = 0)
-      : settings_(std::move(settings)), print_level_(print_level) {}
+  explicit InteriorPointMethod(ipm::IpmSettings settings, int print_level = 0, bool warm_start = false)
+      : settings_(std::move(settings)), print_level_(print_level), warm_start_(warm_start) {}
   SubproblemSolution solve(const SubproblemRequest& request, const Budget& budget) const override;
-  // One solve with its own time limit (settings.time_limit_s), no budget.
-  SubproblemSolution solve(const ConvexSubproblem& subproblem, const ipm::IpmSettings& settings) const;
+  // One solve with its own time limit (settings.time_limit_s), no budget; with `warm` (sizes
+  // matching the subproblem) first a warm start from its multipliers, cold if that fails.
+  SubproblemSolution solve(const ConvexSubproblem& subproblem, const ipm::IpmSettings& settings,
+                           const PrimalDual* warm = nullptr) const;
 
  private:
   ipm::IpmSettings settings_;
   int print_level_ = 0;
+  bool warm_start_ = false;
 };
 
 // Ipopt with fixed options, one run (the warm start when the options ask for it and it fits).
