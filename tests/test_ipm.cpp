@@ -248,6 +248,14 @@ TEST(InteriorPoint, WarmStartFromANearbySolutionTakesFewerSteps) {
   EXPECT_NEAR(warmed.x[1], 1.1 / norm, 1e-6);
   EXPECT_NEAR(warmed.row_multipliers[0], norm / 2, 1e-5);
   EXPECT_LT(warmed.iterations, cold.iterations);
+  // warm_max_iterations bounds a warm start only: the caller then solves cold.
+  IpmSettings capped;
+  capped.warm_max_iterations = 1;
+  capped.acceptable_tolerance = 1e-30;  // no early "acceptable" verdict
+  const IpmResult stopped = solve(next, before.x, capped, &warm);
+  EXPECT_EQ(stopped.status, IpmStatus::IterationLimit);
+  EXPECT_EQ(stopped.iterations, 1);
+  EXPECT_EQ(solve(next, before.x, capped).iterations, cold.iterations);
 }
 
 // Multipliers of another program's size are no warm start: the solve is the cold one, step for

@@ -69,6 +69,9 @@ struct IpmSettings {
   // [warm_mu / warm_centrality, warm_mu warm_centrality].
   double warm_mu = 1e-4;
   double warm_centrality = 10;
+  // Newton steps of a warm start, at most (and at most max_iterations): a warm start that
+  // needs more than a cold one usually does is not paying, and the caller solves cold.
+  int warm_max_iterations = 100;
 };
 
 // The multipliers of a nearby program's solution (the previous SCA subproblem's), in the sign

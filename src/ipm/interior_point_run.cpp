@@ -100,7 +100,8 @@ bool InteriorPoint::terminated(int it, const IpmIteration& rec, double elapsed_s
   if (primal_residual_ <= tol && dual_residual_ <= tol && largest_complementarity() <= 10 * tol &&
       unscaled_violation(g_) <= settings_.feasibility_tolerance)
     return stop(IpmStatus::Solved, nullptr);
-  if (it >= settings_.max_iterations) return stop(IpmStatus::IterationLimit, nullptr);
+  const int max_iterations = warm_ ? std::min(settings_.max_iterations, settings_.warm_max_iterations) : settings_.max_iterations;
+  if (it >= max_iterations) return stop(IpmStatus::IterationLimit, nullptr);
   // The limit holds before a step that would overrun it: the first step's cost is predicted
   // from the factor's operation count (at 5e8 flop/s, slower than this machine does it),
   // later ones from the slowest step so far.
