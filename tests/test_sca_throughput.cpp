@@ -291,6 +291,9 @@ TEST(MaxThroughput, StopsBelowTheirExpansionPointAreRescuedAndThePhaseIsMonotone
   settings.duplex = Duplex::FD;
   settings.objective = Objective::MaxThroughput;
   settings.ipm_max_iterations = 30;
+  // Cold subproblems: a warm start solves some of these within 30 steps, and the rescue needs
+  // stops below their expansion point.
+  settings.ipm_warm_start = false;
   const SolveResult r = solve(s, settings);
   expect_valid(s, r);
   int rescued = 0;

@@ -126,8 +126,8 @@ struct Settings {
   int ipm_print_level = 0;
   // Start each interior-point subproblem after the first of a phase from the previous one's
   // multipliers (the primal start is the expansion point either way) with the barrier at
-  // ipm_warm_mu; a warm solve that fails is repeated cold.
-  bool ipm_warm_start = false;
+  // ipm_warm_mu; a warm solve that fails (or takes 100 Newton steps) is repeated cold.
+  bool ipm_warm_start = true;
   double ipm_warm_mu = 1e-4;
   // A subproblem the interior-point method cannot solve goes to Ipopt only up to this many
   // variables (0 = never): Ipopt's MUMPS needs minutes per subproblem at K 60 and runs out of
