@@ -449,7 +449,9 @@ FleetSolveResult solve_fleet(const FleetScenario& fleet, FleetMethod method, con
     evaluation = evaluate(fleet, plan);
   }
 
-  if (settings.compute_bound && num_uavs > 1 && evaluation.valid)
+  // Not after a stop request: the caller wants the plan now.
+  const bool stop_requested = stop != nullptr && stop->load();
+  if (settings.compute_bound && num_uavs > 1 && evaluation.valid && !stop_requested)
     add_coupled_fleet_bound(fleet, settings, time_left(), fleet_upper, result);
   if (settings.compute_bound && num_uavs == 1 && result.per_uav[0].upper_bound >= 0) {
     result.upper_bound = result.per_uav[0].upper_bound;
