@@ -483,6 +483,25 @@ void add_pair_cuts(BitsModel& m, const Capacities& c, const Scenario& s, const D
   result.pair_cuts_complete = true;
 }
 
+// True when a model of `nonzeros` may be built and solved in the time left (kMaxNonzeros,
+// kNonzerosPerSecond).
+bool model_fits(double nonzeros, const Deadline& deadline) {
+  return nonzeros <= kMaxNonzeros && nonzeros <= kNonzerosPerSecond * deadline.left_s();
+}
+
+// A served-count MILP's outcome (objective -sum z) as a bound: the served count is a whole
+// number, so the floor of CBC's best bound (a little loosened for its tolerances) is one, at
+// most `cap`; optimal when an incumbent reaches it.
+struct ServedMilpBound {
+  int upper_bound;
+  bool optimal;
+};
+ServedMilpBound served_milp_bound(const LinearProgram::Outcome& outcome, int cap) {
+  const double milp = std::floor(-outcome.best_bound + 1e-6);
+  const int upper = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, cap);
+  return {upper, outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(upper)};
+}
+
 // The MILP (R) of docs/BOUND.md over the servable devices: ingredients 1-5 and the served
 // indicators z_k (binary, objective -z_k), each served device with its whole S_k up and down.
 BitsModel served_model(const Capacities& c, bool threshold, const Deadline& deadline) {
@@ -526,19 +545,16 @@ void served_bound(const Capacities& c, const Scenario& scenario, Duplex duplex, 
   }
   const bool threshold = scenario.rate_threshold_bps > 0;
   const double nonzeros = estimated_nonzeros(c, c.servable, true, threshold);
-  if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return;
+  if (!model_fits(nonzeros, deadline)) return;
   try {
     BitsModel m = served_model(c, threshold, deadline);
     if (settings.pair_cuts) add_pair_cuts(m, c, scenario, deadline, result);
     check(deadline);
     const auto outcome = m.lp.minimize(deadline.left_s(), /*integer_objective=*/true);
     if (!outcome.usable_bound) return;
-    // The served count is a whole number: the floor of CBC's best bound (a little loosened
-    // for its tolerances) is a bound; it is the MILP's optimum when a solution reaches it.
-    const double milp = std::floor(-outcome.best_bound + 1e-6);
-    result.upper_bound = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, knapsack);
-    result.milp_optimal =
-        outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(result.upper_bound);
+    const ServedMilpBound milp = served_milp_bound(outcome, knapsack);
+    result.upper_bound = milp.upper_bound;
+    result.milp_optimal = milp.optimal;
     result.method = result.milp_optimal ? "milp" : "milp-time-limit";
   } catch (const OutOfTime&) {
     // The knapsack stands.
@@ -552,7 +568,7 @@ void throughput_bound(const Capacities& c, const Deadline& deadline, BoundResult
   std::vector<bool> included(K);
   for (int k = 0; k < K; ++k) included[k] = c.windows[k].uplink_length() > 0 && c.windows[k].downlink_length() > 0;
   const double nonzeros = estimated_nonzeros(c, included, false, false);
-  if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return;
+  if (!model_fits(nonzeros, deadline)) return;
   try {
     BitsModel m = bits_model(c, included, deadline);
     for (int k = 0; k < K; ++k)
@@ -631,7 +647,7 @@ CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex d
       if (knapsack_bound(c, duplex) == 0) continue;
       const bool threshold = s.rate_threshold_bps > 0;
       nonzeros += estimated_nonzeros(c, c.servable, true, threshold);
-      if (nonzeros > kMaxNonzeros || nonzeros > kNonzerosPerSecond * deadline.left_s()) return result;
+      if (!model_fits(nonzeros, deadline)) return result;
       BitsModel m = served_model(c, threshold, deadline);
       // The pairs this UAV cannot serve together (valid per UAV: z_j^m + z_k^m <= 1).
       BoundResult cuts_of_this_uav;
@@ -651,11 +667,9 @@ CoupledBound coupled_served_bound(const std::vector<Scenario>& per_uav, Duplex d
     }
     const auto outcome = coupled.minimize(deadline.left_s(), /*integer_objective=*/true);
     if (outcome.usable_bound) {
-      // As the single bound: the floor of CBC's best bound, loosened for its tolerances.
-      const double milp = std::floor(-outcome.best_bound + 1e-6);
-      result.upper_bound = std::clamp(static_cast<int>(std::max(0.0, std::min(milp, 1e9))), 0, K);
-      result.milp_optimal =
-          outcome.has_incumbent && std::lround(-outcome.incumbent) >= static_cast<long>(result.upper_bound);
+      const ServedMilpBound milp = served_milp_bound(outcome, K);
+      result.upper_bound = milp.upper_bound;
+      result.milp_optimal = milp.optimal;
     }
   } catch (const OutOfTime&) {
     // No coupled bound: the caller's sum of the UAVs stands.
