@@ -264,9 +264,10 @@ FleetBoundResult add_fleet_bound(const FleetScenario& fleet, const Settings& set
 // time limit: it never takes time from the plan.
 void add_coupled_fleet_bound(const FleetScenario& fleet, const Settings& settings, double time_left_s,
                              FleetBoundResult& fleet_upper, FleetSolveResult& result) {
-  double budget_s = fleet_bound_share(settings).time_limit_s - fleet_upper.seconds;
+  const BoundSettings share = fleet_bound_share(settings);
+  double budget_s = share.time_limit_s - fleet_upper.seconds;
   if (settings.time_limit_s > 0) budget_s = std::min(budget_s, time_left_s);
-  tighten_with_coupled_bound(fleet, settings.duplex, budget_s, fleet_bound_share(settings).pair_cuts, fleet_upper);
+  tighten_with_coupled_bound(fleet, settings.duplex, budget_s, share.pair_cuts, fleet_upper);
   result.upper_bound = fleet_upper.upper_bound;
   result.bound_s = fleet_upper.seconds;
 }
